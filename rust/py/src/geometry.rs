@@ -53,15 +53,10 @@ fn face_gear_surface_columns<'py>(
         Ok((main, fil))
     });
     let (main, fil) = result.map_err(crate::PyCoreError)?;
-    let mut parts = vec![(main, 0u8)];
+    let mut cols = vec![(main.columns, 0u8)];
     if let Some(f) = fil {
-        parts.push((f, 1u8));
+        cols.push((f.columns, 1u8));
     }
-    let mut cols = py
-        .detach(|| -> facegear_core::Result<Vec<(GridColumns, u8)>> {
-            parts.iter().map(|(g, code)| Ok((g.to_columns(threads)?, *code))).collect()
-        })
-        .map_err(crate::PyCoreError)?;
     // Working surface and fillet, one after the other (columns moved when
     // there is only one part).
     fn cat<T: Copy>(parts: &mut [(GridColumns, u8)], get: impl Fn(&mut GridColumns) -> &mut Vec<T>) -> Vec<T> {

@@ -72,6 +72,7 @@
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::f64::consts::PI;
+use std::mem::MaybeUninit;
 
 use super::drive::Drive;
 use super::involute::{Flank, InvoluteHelicoid};
@@ -573,15 +574,20 @@ pub struct GridOptions {
     pub threads: Option<usize>,
 }
 
-/// The gridded working surface: `nodes[(f * n_radial + i) * n_height + j]`
-/// for flank `flanks[f]`, radius index i (inner to outer) and height index j
-/// (root to tip).
+/// The gridded working surface, stored as columns (one entry per node): node
+/// `(f * n_radial + i) * n_height + j` is flank `flanks[f]`, radius index i
+/// (inner to outer) and height index j (root to tip).
+///
+/// Columns rather than a vector of `Node` records: the nodes are written once,
+/// straight into the arrays that cross into Python, and classified there, so
+/// a large grid costs one pass over its memory instead of three (the node
+/// records, the classification, the copy into columns); see `grid_lines`.
 #[derive(Debug, Clone)]
 pub struct FaceGearGrid {
     pub n_radial: usize,
     pub n_height: usize,
     pub flanks: Vec<Flank>,
-    pub nodes: Vec<Node>,
+    pub columns: GridColumns,
     /// Exact inner limit L1 per flank in `flanks` order (mm), if found; it is
     /// computed only when some node did not converge (it decides whether such
     /// a node is `Undercut`), else `None`: use `limits::face_width_limits`.
@@ -589,79 +595,250 @@ pub struct FaceGearGrid {
 }
 
 impl FaceGearGrid {
-    pub fn node(&self, f: usize, i: usize, j: usize) -> &Node {
-        &self.nodes[(f * self.n_radial + i) * self.n_height + j]
+    /// Number of nodes (all flanks).
+    pub fn len(&self) -> usize {
+        self.columns.len()
     }
 
-    /// The grid as columns (one entry per node, in node order), filled in
-    /// parallel: the table the bindings hand to Python. Flank code 0 = Plus,
-    /// 1 = Minus; status code = `NodeStatus as u8`.
-    pub fn to_columns(&self, threads: Option<usize>) -> Result<GridColumns> {
-        let per = self.n_radial * self.n_height;
-        let nh = self.n_height;
-        let nodes = &self.nodes;
-        crate::parallel::run_in_pool(threads, || {
-            // One pass over the nodes fills all twelve real columns (chunk by
-            // chunk, zipped), instead of one pass per column.
-            const CH: usize = 4096;
-            let n = nodes.len();
-            let mut c: Vec<Vec<f64>> = (0..12).map(|_| vec![0.0; n]).collect();
-            {
-                let mut it = c.iter_mut();
-                let mut next = || it.next().expect("twelve columns").par_chunks_mut(CH);
-                let (c0, c1, c2, c3, c4, c5) = (next(), next(), next(), next(), next(), next());
-                let (c6, c7, c8, c9, c10, c11) = (next(), next(), next(), next(), next(), next());
-                let a = (c0, c1, c2, c3, c4, c5).into_par_iter();
-                let b = (c6, c7, c8, c9, c10, c11).into_par_iter();
-                a.zip(b).zip(nodes.par_chunks(CH)).for_each(|((a, b), chunk)| {
-                    let (x, y, z, nx, ny, nz) = a;
-                    let (r, h, u, zs, ph, res) = b;
-                    for (k, nd) in chunk.iter().enumerate() {
-                        x[k] = nd.point[0];
-                        y[k] = nd.point[1];
-                        z[k] = nd.point[2];
-                        nx[k] = nd.normal[0];
-                        ny[k] = nd.normal[1];
-                        nz[k] = nd.normal[2];
-                        r[k] = nd.radius;
-                        h[k] = nd.height;
-                        u[k] = nd.u;
-                        zs[k] = nd.z_shaper;
-                        ph[k] = nd.phi_shaper;
-                        res[k] = nd.residual;
-                    }
-                });
-            }
-            let f64s = c;
-            let flanks = &self.flanks;
-            let flank: Vec<u8> = (0..nodes.len())
-                .into_par_iter()
-                .map(|k| if flanks[k / per] == Flank::Plus { 0 } else { 1 })
-                .collect();
-            let status: Vec<u8> = nodes.par_iter().map(|n| n.status as u8).collect();
-            let i_radial: Vec<i64> = (0..nodes.len()).into_par_iter().map(|k| ((k % per) / nh) as i64).collect();
-            let j_height: Vec<i64> = (0..nodes.len()).into_par_iter().map(|k| (k % nh) as i64).collect();
-            GridColumns { f64s, flank, status, i_radial, j_height }
-        })
+    pub fn is_empty(&self) -> bool {
+        self.columns.len() == 0
+    }
+
+    /// The node of flank index f, radius index i, height index j.
+    pub fn node(&self, f: usize, i: usize, j: usize) -> Node {
+        assert!(f < self.flanks.len() && i < self.n_radial && j < self.n_height, "node ({f}, {i}, {j}) out of range");
+        self.columns.node((f * self.n_radial + i) * self.n_height + j)
+    }
+
+    /// All nodes in node order, as records.
+    pub fn nodes(&self) -> Vec<Node> {
+        (0..self.len()).map(|k| self.columns.node(k)).collect()
     }
 }
 
-/// Columns of a grid (see `FaceGearGrid::to_columns`); `f64s` in the order
-/// of `GridColumns::F64_NAMES`.
-#[derive(Debug, Clone)]
+/// Columns of a grid, one entry per node in node order (see `FaceGearGrid`);
+/// `f64s` in the order of `GridColumns::F64_NAMES`. Flank code 0 = Plus,
+/// 1 = Minus; status code = `NodeStatus as u8`. `det` and `converged` are the
+/// `Node` fields of those names (they decide the status).
+#[derive(Debug, Clone, PartialEq)]
 pub struct GridColumns {
     pub f64s: Vec<Vec<f64>>,
+    pub det: Vec<f64>,
+    pub converged: Vec<bool>,
     pub flank: Vec<u8>,
     pub status: Vec<u8>,
     pub i_radial: Vec<i64>,
     pub j_height: Vec<i64>,
 }
 
+/// Index of a column in `GridColumns::f64s`.
+const X: usize = 0;
+const Y: usize = 1;
+const THETA: usize = 8;
+
 impl GridColumns {
     pub const F64_NAMES: [&'static str; 12] = [
         "x_mm", "y_mm", "z_mm", "nx", "ny", "nz", "R_mm", "h_mm", "theta_rad", "z_shaper_mm", "phi_shaper_rad",
         "residual",
     ];
+
+    pub fn len(&self) -> usize {
+        self.status.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.status.is_empty()
+    }
+
+    /// The node at index k, as a record.
+    pub fn node(&self, k: usize) -> Node {
+        let c = |m: usize| self.f64s[m][k];
+        Node {
+            point: [c(0), c(1), c(2)],
+            normal: [c(3), c(4), c(5)],
+            radius: c(6),
+            height: c(7),
+            u: c(8),
+            z_shaper: c(9),
+            phi_shaper: c(10),
+            residual: c(11),
+            det: self.det[k],
+            converged: self.converged[k],
+            status: NodeStatus::ALL[self.status[k] as usize],
+        }
+    }
+
+    /// The columns of the node ranges `parts` (each `per` nodes long), one
+    /// after the other.
+    fn select(&self, per: usize, parts: &[usize]) -> GridColumns {
+        fn pick<T: Copy>(v: &[T], per: usize, parts: &[usize]) -> Vec<T> {
+            parts.iter().flat_map(|&p| v[p * per..(p + 1) * per].iter().copied()).collect()
+        }
+        GridColumns {
+            f64s: self.f64s.iter().map(|c| pick(c, per, parts)).collect(),
+            det: pick(&self.det, per, parts),
+            converged: pick(&self.converged, per, parts),
+            flank: pick(&self.flank, per, parts),
+            status: pick(&self.status, per, parts),
+            i_radial: pick(&self.i_radial, per, parts),
+            j_height: pick(&self.j_height, per, parts),
+        }
+    }
+}
+
+/// Columns being filled: every buffer has capacity for all nodes and length
+/// 0 until `finish`. The writers fill the spare capacity directly, so no
+/// buffer is zeroed first: a zeroing pass (calloc's memset, once glibc serves
+/// these sizes from its heap) would be a serial pass over ~120 MB for a 10^6
+/// node grid, a large part of the whole call on two cores.
+struct PendingColumns {
+    n: usize,
+    f64s: Vec<Vec<f64>>,
+    det: Vec<f64>,
+    converged: Vec<bool>,
+    flank: Vec<u8>,
+    status: Vec<u8>,
+    i_radial: Vec<i64>,
+    j_height: Vec<i64>,
+}
+
+impl PendingColumns {
+    fn new(n: usize) -> Self {
+        PendingColumns {
+            n,
+            f64s: (0..GridColumns::F64_NAMES.len()).map(|_| Vec::with_capacity(n)).collect(),
+            det: Vec::with_capacity(n),
+            converged: Vec::with_capacity(n),
+            flank: Vec::with_capacity(n),
+            status: Vec::with_capacity(n),
+            i_radial: Vec::with_capacity(n),
+            j_height: Vec::with_capacity(n),
+        }
+    }
+
+    /// Per line (nh consecutive nodes), the line's slots of every column:
+    /// together they cover each column's first n slots exactly once.
+    fn lines_mut(&mut self, nh: usize) -> Vec<LineMut<'_>> {
+        let n = self.n;
+        fn spare<T>(v: &mut Vec<T>, n: usize, nh: usize) -> std::slice::ChunksMut<'_, MaybeUninit<T>> {
+            v.spare_capacity_mut()[..n].chunks_mut(nh)
+        }
+        let mut f64s: Vec<_> = self.f64s.iter_mut().map(|c| spare(c, n, nh)).collect();
+        let per_line = spare(&mut self.det, n, nh)
+            .zip(spare(&mut self.converged, n, nh))
+            .zip(spare(&mut self.flank, n, nh))
+            .zip(spare(&mut self.status, n, nh))
+            .zip(spare(&mut self.i_radial, n, nh).zip(spare(&mut self.j_height, n, nh)));
+        per_line
+            .map(|((((det, converged), flank), status), (i_radial, j_height))| LineMut {
+                f64s: f64s.iter_mut().map(|it| it.next().expect("as many chunks as lines")).collect(),
+                det,
+                converged,
+                flank,
+                status,
+                i_radial,
+                j_height,
+            })
+            .collect()
+    }
+
+    /// The filled columns.
+    ///
+    /// # Safety
+    /// Every slot handed out by `lines_mut` must have been written.
+    unsafe fn finish(mut self) -> GridColumns {
+        let n = self.n;
+        // SAFETY: capacity >= n for every buffer, and the caller guarantees
+        // that slots 0..n of each are initialised.
+        unsafe {
+            for c in self.f64s.iter_mut() {
+                c.set_len(n);
+            }
+            self.det.set_len(n);
+            self.converged.set_len(n);
+            self.flank.set_len(n);
+            self.status.set_len(n);
+            self.i_radial.set_len(n);
+            self.j_height.set_len(n);
+        }
+        GridColumns {
+            f64s: self.f64s,
+            det: self.det,
+            converged: self.converged,
+            flank: self.flank,
+            status: self.status,
+            i_radial: self.i_radial,
+            j_height: self.j_height,
+        }
+    }
+}
+
+/// One line of every column (see `PendingColumns::lines_mut`).
+struct LineMut<'a> {
+    f64s: Vec<&'a mut [MaybeUninit<f64>]>,
+    det: &'a mut [MaybeUninit<f64>],
+    converged: &'a mut [MaybeUninit<bool>],
+    flank: &'a mut [MaybeUninit<u8>],
+    status: &'a mut [MaybeUninit<u8>],
+    i_radial: &'a mut [MaybeUninit<i64>],
+    j_height: &'a mut [MaybeUninit<i64>],
+}
+
+impl LineMut<'_> {
+    /// Write node j of the line, in every column.
+    fn put(&mut self, j: usize, n: &Node, flank: Flank, i: usize) {
+        let v = [
+            n.point[0], n.point[1], n.point[2], n.normal[0], n.normal[1], n.normal[2], n.radius, n.height, n.u,
+            n.z_shaper, n.phi_shaper, n.residual,
+        ];
+        for (col, x) in self.f64s.iter_mut().zip(v) {
+            col[j].write(x);
+        }
+        self.det[j].write(n.det);
+        self.converged[j].write(n.converged);
+        self.flank[j].write(if flank == Flank::Plus { 0 } else { 1 });
+        self.status[j].write(n.status as u8);
+        self.i_radial[j].write(i as i64);
+        self.j_height[j].write(j as i64);
+    }
+}
+
+/// Solve every line of a grid in parallel (inside the caller's pool):
+/// `solve(f, i)` returns the `nh` nodes of flank `flanks[f]` at radius index
+/// i, which are written straight into the line's slots of the columns.
+pub(crate) fn grid_lines<F>(flanks: &[Flank], n_radial: usize, nh: usize, solve: F) -> GridColumns
+where
+    F: Fn(usize, usize) -> Vec<Node> + Sync,
+{
+    let mut cols = PendingColumns::new(flanks.len() * n_radial * nh);
+    cols.lines_mut(nh).into_par_iter().enumerate().for_each(|(line, mut w)| {
+        let (f, i) = (line / n_radial, line % n_radial);
+        let nodes = solve(f, i);
+        assert_eq!(nodes.len(), nh, "a line solver returned the wrong number of nodes");
+        for (j, n) in nodes.iter().enumerate() {
+            w.put(j, n, flanks[f], i);
+        }
+    });
+    // SAFETY: the lines cover every slot of every column once (chunks of nh
+    // of the first n = lines x nh slots), and each line wrote all its nh
+    // slots of every column (`put` for j in 0..nh, after the length check;
+    // a panic in a line propagates out of for_each before this point, and
+    // the unfinished buffers are then dropped with length 0).
+    unsafe { cols.finish() }
+}
+
+/// The flanks asked for, in the order asked, from a grid of both flanks
+/// (Plus first) and its per-flank limits.
+pub(crate) fn keep_flanks(
+    cols: GridColumns,
+    limits: &[Option<f64>],
+    opts: &GridOptions,
+) -> FaceGearGrid {
+    let per = opts.n_radial * opts.n_height;
+    let parts: Vec<usize> = opts.flanks.iter().map(|fl| if *fl == Flank::Plus { 0 } else { 1 }).collect();
+    let kept_limits: Vec<Option<f64>> = parts.iter().map(|&p| limits[p]).collect();
+    let columns = if parts == [0, 1] { cols } else { cols.select(per, &parts) };
+    FaceGearGrid { n_radial: opts.n_radial, n_height: opts.n_height, flanks: opts.flanks.clone(), columns, inner_limits: kept_limits }
 }
 
 pub(crate) fn check_grid_options(n_radial: usize, n_height: usize) -> Result<()> {
@@ -800,20 +977,6 @@ pub fn involute_end_roll(drive: &Drive, flank: Flank) -> f64 {
     }
 }
 
-const PLACEHOLDER: Node = Node {
-    point: [0.0; 3],
-    normal: [0.0; 3],
-    radius: 0.0,
-    height: 0.0,
-    u: 0.0,
-    z_shaper: 0.0,
-    phi_shaper: 0.0,
-    residual: 0.0,
-    det: 0.0,
-    converged: false,
-    status: NodeStatus::NoConvergence,
-};
-
 /// Grid the face-gear working surface generated by the shaper.
 pub fn face_gear_grid(drive: &Drive, opts: &GridOptions) -> Result<FaceGearGrid> {
     drive.validate()?;
@@ -828,104 +991,91 @@ pub fn face_gear_grid(drive: &Drive, opts: &GridOptions) -> Result<FaceGearGrid>
     let scale = shaper.pitch_radius;
     // Both flanks are always solved: the pointed-tooth test needs them both.
     let all = Flank::BOTH;
-    let jobs: Vec<(usize, usize)> = (0..2).flat_map(|f| (0..opts.n_radial).map(move |i| (f, i))).collect();
-    // Each radial line writes its own chunk of the node array (no gather copy).
-    let mut nodes: Vec<Node> = Vec::with_capacity(jobs.len() * nh);
-    let all_converged = crate::parallel::run_in_pool(opts.threads, || {
-        // Filled in parallel: a sequential fill of ~140 MB would be a large
-        // serial fraction of the whole call.
-        nodes.par_extend(rayon::iter::repeat_n(PLACEHOLDER, jobs.len() * nh));
-        nodes.par_chunks_mut(nh).zip(jobs.par_iter()).for_each(|(chunk, &(f, i))| {
-            let flank = all[f];
-            let curve = InvoluteCurve::new(&shaper, flank);
+    let curves = all.map(|fl| InvoluteCurve::new(&shaper, fl));
+    let cols = crate::parallel::run_in_pool(opts.threads, || {
+        let mut cols = grid_lines(&all, opts.n_radial, nh, |f, i| {
             let r = radii[i];
             let (h0, h1) = height_range(drive, &kin, r);
             let hs: Vec<f64> = (0..nh).map(|j| h0 + (h1 - h0) * j as f64 / (nh - 1) as f64).collect();
-            chunk.copy_from_slice(&solve_line(&kin, &shaper, &curve, flank, r, &hs, scale));
+            solve_line(&kin, &shaper, &curves[f], all[f], r, &hs, scale)
         });
-        nodes.par_iter().all(|n| n.converged)
+        // L1 decides the status of non-converged nodes only: skip it when all converged.
+        let limits: Vec<Option<f64>> = if cols.converged.par_iter().all(|&c| c) {
+            vec![None, None]
+        } else {
+            all.iter().map(|&fl| super::limits::inner_limit_flank(drive, fl).ok().flatten()).collect()
+        };
+        classify(drive, &mut cols, &radii, nh, &limits);
+        (cols, limits)
     })?;
-    // L1 decides the status of non-converged nodes only: skip it when all converged.
-    let limits: Vec<Option<f64>> = if all_converged {
-        vec![None, None]
-    } else {
-        all.iter().map(|&fl| super::limits::inner_limit_flank(drive, fl).ok().flatten()).collect()
-    };
-    crate::parallel::run_in_pool(opts.threads, || classify(drive, &mut nodes, &radii, nh, &limits))?;
-    // Keep only the flanks asked for, in the order asked.
-    let per = opts.n_radial * nh;
-    let kept_limits: Vec<Option<f64>> =
-        opts.flanks.iter().map(|fl| limits[if *fl == Flank::Plus { 0 } else { 1 }]).collect();
-    let kept = if opts.flanks == all {
-        nodes
-    } else {
-        let mut kept = Vec::with_capacity(per * opts.flanks.len());
-        for fl in &opts.flanks {
-            let f = if *fl == Flank::Plus { 0 } else { 1 };
-            kept.extend_from_slice(&nodes[f * per..(f + 1) * per]);
-        }
-        kept
-    };
-    Ok(FaceGearGrid { n_radial: opts.n_radial, n_height: nh, flanks: opts.flanks.clone(), nodes: kept, inner_limits: kept_limits })
+    Ok(keep_flanks(cols.0, &cols.1, opts))
 }
 
 /// Status of every node (both flanks, Plus first): undercut (Jacobian sign
 /// flipped relative to the tip row, or no solution at R < L1), outside the
 /// involute, pointed (flanks crossed: tooth thickness <= 0).
-pub(crate) fn classify(drive: &Drive, nodes: &mut [Node], radii: &[f64], nh: usize, limits: &[Option<f64>]) {
+pub(crate) fn classify(drive: &Drive, cols: &mut GridColumns, radii: &[f64], nh: usize, limits: &[Option<f64>]) {
     // Runs inside the caller's pool (`run_in_pool`), never rayon's global pool.
     let nr = radii.len();
     let per = nr * nh;
+    let GridColumns { f64s, det, converged, status, .. } = cols;
     for f in 0..2 {
         let flank = Flank::BOTH[f];
-        let part = &mut nodes[f * per..(f + 1) * per];
+        let part = f * per..(f + 1) * per;
+        let (det, conv, theta) = (&det[part.clone()], &converged[part.clone()], &f64s[THETA][part.clone()]);
         // Reference sign of the regular surface: the tip row (never undercut).
         let mut votes = 0i64;
         for i in 0..nr {
-            let nd = &part[i * nh + nh - 1];
-            if nd.converged && nd.det != 0.0 {
-                votes += if nd.det > 0.0 { 1 } else { -1 };
+            let k = i * nh + nh - 1;
+            if conv[k] && det[k] != 0.0 {
+                votes += if det[k] > 0.0 { 1 } else { -1 };
             }
         }
         let ref_sign = if votes >= 0 { 1.0 } else { -1.0 };
         let u_end = involute_end_roll(drive, flank);
-        part.par_chunks_mut(nh).enumerate().for_each(|(i, line)| {
+        let lines = status[part].par_chunks_mut(nh).zip(theta.par_chunks(nh)).zip(conv.par_chunks(nh)).zip(det.par_chunks(nh));
+        lines.enumerate().for_each(|(i, (((st, th), cv), dt))| {
             let below_l1 = limits[f].map(|l| radii[i] < l).unwrap_or(false);
-            for nd in line.iter_mut() {
+            for k in 0..st.len() {
                 // A node whose (last) iterate needs a shaper point beyond the
                 // involute's end is not on the real surface, whatever else:
                 // near L1 the involute-generated flank ends above the root and
                 // the extended involute's envelope folds below that (no
                 // solution there). Inside the real involute, a failed solve at
                 // R < L1 or a flipped Jacobian sign is the undercut zone.
-                let outside = nd.u.is_finite() && (nd.u < 0.0 || nd.u > u_end + 1e-12);
-                nd.status = if outside {
+                let u = th[k];
+                let outside = u.is_finite() && (u < 0.0 || u > u_end + 1e-12);
+                st[k] = if outside {
                     NodeStatus::OutsideTooth
-                } else if !nd.converged {
+                } else if !cv[k] {
                     if below_l1 { NodeStatus::Undercut } else { NodeStatus::NoConvergence }
-                } else if nd.det * ref_sign < 0.0 {
+                } else if dt[k] * ref_sign < 0.0 {
                     NodeStatus::Undercut
                 } else {
                     NodeStatus::Ok
-                };
+                } as u8;
             }
         });
     }
     // Pointing: the Plus flank lies at larger polar angle than the Minus flank.
-    let (plus, minus) = nodes.split_at_mut(per);
-    plus.par_iter_mut().zip(minus.par_iter_mut()).for_each(|(a, b)| {
-        if a.converged && b.converged {
-            let pa = a.point[1].atan2(a.point[0]);
-            let pb = b.point[1].atan2(b.point[0]);
-            if pa - pb <= 0.0 {
-                for nd in [a, b] {
-                    if nd.status == NodeStatus::Ok || nd.status == NodeStatus::OutsideTooth {
-                        nd.status = NodeStatus::Pointed;
+    let (sp, sm) = status.split_at_mut(per);
+    let (xp, xm) = f64s[X].split_at(per);
+    let (yp, ym) = f64s[Y].split_at(per);
+    let (cp, cm) = converged.split_at(per);
+    let chunks = sp.par_chunks_mut(nh).zip(sm.par_chunks_mut(nh)).zip(xp.par_chunks(nh).zip(xm.par_chunks(nh)));
+    chunks.zip(yp.par_chunks(nh).zip(ym.par_chunks(nh))).zip(cp.par_chunks(nh).zip(cm.par_chunks(nh))).for_each(
+        |((((sp, sm), (xp, xm)), (yp, ym)), (cp, cm))| {
+            for k in 0..sp.len() {
+                if cp[k] && cm[k] && yp[k].atan2(xp[k]) - ym[k].atan2(xm[k]) <= 0.0 {
+                    for st in [&mut sp[k], &mut sm[k]] {
+                        if *st == NodeStatus::Ok as u8 || *st == NodeStatus::OutsideTooth as u8 {
+                            *st = NodeStatus::Pointed as u8;
+                        }
                     }
                 }
             }
-        }
-    });
+        },
+    );
 }
 
 /// Polar angle (atan2(y2, x2)) of the flank at (R, h), from a converged
@@ -1013,11 +1163,35 @@ mod tests {
         let o = |t| GridOptions { n_radial: 9, n_height: 6, flanks: Flank::BOTH.to_vec(), threads: Some(t) };
         let a = face_gear_grid(&d, &o(1)).unwrap();
         let b = face_gear_grid(&d, &o(3)).unwrap();
-        assert_eq!(a.nodes, b.nodes);
-        let ca = a.to_columns(Some(1)).unwrap();
-        let cb = b.to_columns(Some(2)).unwrap();
-        assert_eq!(ca.f64s, cb.f64s);
-        assert_eq!(ca.status, cb.status);
+        assert_eq!(a.columns, b.columns);
+        assert_eq!(a.nodes(), b.nodes());
+    }
+
+    #[test]
+    fn one_flank_grid_is_that_flank_of_the_full_grid() {
+        // Asking for one flank (or both in reverse order) selects the same
+        // nodes, statuses and index columns as the full grid; the flank code
+        // column names each node's flank.
+        let d = Drive { hand: Hand::Left, ..Drive::paper() };
+        let o = |flanks: Vec<Flank>| GridOptions { n_radial: 7, n_height: 5, flanks, threads: Some(2) };
+        let full = face_gear_grid(&d, &o(Flank::BOTH.to_vec())).unwrap();
+        let rev = face_gear_grid(&d, &o(vec![Flank::Minus, Flank::Plus])).unwrap();
+        let minus = face_gear_grid(&d, &o(vec![Flank::Minus])).unwrap();
+        assert_eq!(minus.len(), 35);
+        for i in 0..7 {
+            for j in 0..5 {
+                assert_eq!(minus.node(0, i, j), full.node(1, i, j));
+                assert_eq!(rev.node(0, i, j), full.node(1, i, j));
+                assert_eq!(rev.node(1, i, j), full.node(0, i, j));
+            }
+        }
+        let per = 35;
+        assert!(full.columns.flank[..per].iter().all(|&c| c == 0) && full.columns.flank[per..].iter().all(|&c| c == 1));
+        assert!(minus.columns.flank.iter().all(|&c| c == 1));
+        for k in 0..per {
+            assert_eq!(minus.columns.i_radial[k], (k / 5) as i64);
+            assert_eq!(minus.columns.j_height[k], (k % 5) as i64);
+        }
     }
 
     #[test]
@@ -1062,7 +1236,7 @@ mod report {
         let d = Drive::paper();
         let g = face_gear_grid(&d, &GridOptions { n_radial: 31, n_height: 21, flanks: Flank::BOTH.to_vec(), threads: None }).unwrap();
         for st in NodeStatus::ALL {
-            let n = g.nodes.iter().filter(|n| n.status == st).count();
+            let n = g.nodes().iter().filter(|n| n.status == st).count();
             eprintln!("{:>15}: {n}", st.name());
         }
         eprintln!("L1 per flank {:?}", g.inner_limits);
@@ -1086,14 +1260,14 @@ mod timing {
             let t = std::time::Instant::now();
             let g = face_gear_grid(&d, &GridOptions { n_radial: 1000, n_height: 500, flanks: Flank::BOTH.to_vec(), threads: Some(th) }).unwrap();
             let dt = t.elapsed().as_secs_f64();
-            eprintln!("threads {th}: {dt:.3} s, {:.0} nodes/s", g.nodes.len() as f64 / dt);
+            eprintln!("threads {th}: {dt:.3} s, {:.0} nodes/s", g.len() as f64 / dt);
         }
         for rep in 0..2 {
             for th in [1usize, 2] {
                 let t = std::time::Instant::now();
                 for _ in 0..25 {
                     let g = face_gear_grid(&d, &GridOptions { n_radial: 200, n_height: 100, flanks: Flank::BOTH.to_vec(), threads: Some(th) }).unwrap();
-                    assert_eq!(g.nodes.len(), 40_000);
+                    assert_eq!(g.len(), 40_000);
                 }
                 let dt = t.elapsed().as_secs_f64();
                 eprintln!("small grids, rep {rep}, threads {th}: {:.0} nodes/s", 1e6 / dt);

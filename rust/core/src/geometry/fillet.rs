@@ -15,12 +15,11 @@
 //! tip circle) the system {f = 0, R = R_i, xi = xi_k} is solved for
 //! (xi, z_s, phi_s) by Newton's method.
 
-use rayon::prelude::*;
 use std::f64::consts::PI;
 
 use super::drive::Drive;
 use super::face_gear::{
-    grid_radii, sanitize, seed_for, solve_node, FaceGearGrid, GridOptions, InvoluteCurve, Kinematics, Node, NodeStatus,
+    grid_lines, grid_radii, sanitize, seed_for, solve_node, FaceGearGrid, GridOptions, InvoluteCurve, Kinematics, Node, NodeStatus,
     Third, TransverseCurve,
 };
 use super::involute::Flank;
@@ -129,11 +128,8 @@ pub fn fillet_grid(drive: &Drive, opts: &GridOptions) -> Result<FaceGearGrid> {
             }
         }
     }
-    let jobs: Vec<(usize, usize)> =
-        (0..opts.flanks.len()).flat_map(|f| (0..opts.n_radial).map(move |i| (f, i))).collect();
-    let lines: Vec<Vec<Node>> = crate::parallel::run_in_pool(opts.threads, || {
-        jobs.par_iter()
-            .map(|&(f, i)| {
+    let columns = crate::parallel::run_in_pool(opts.threads, || {
+        grid_lines(&opts.flanks, opts.n_radial, nh, |f, i| {
                 let flank = opts.flanks[f];
                 let tr = &rounds[f];
                 let r = radii[i];
@@ -160,14 +156,13 @@ pub fn fillet_grid(drive: &Drive, opts: &GridOptions) -> Result<FaceGearGrid> {
                         node
                     })
                     .collect()
-            })
-            .collect()
+        })
     })?;
     Ok(FaceGearGrid {
         n_radial: opts.n_radial,
         n_height: nh,
         flanks: opts.flanks.clone(),
-        nodes: lines.into_iter().flatten().collect(),
+        columns,
         inner_limits: vec![None; opts.flanks.len()],
     })
 }

@@ -53,13 +53,12 @@
 //! checks the two routes agree to 1e-4 mm.
 
 use nalgebra::{Matrix4, Rotation3, Unit, Vector3, Vector4};
-use rayon::prelude::*;
 use std::f64::consts::PI;
 
 use super::drive::Drive;
 use super::face_gear::{
-    check_grid_options, evaluate_node, grid_radii, height_range, sanitize, seed_for, FaceGearGrid, GridOptions,
-    InvoluteCurve, Kinematics, Node, NodeStatus,
+    check_grid_options, evaluate_node, grid_lines, grid_radii, height_range, keep_flanks, sanitize, seed_for,
+    FaceGearGrid, GridOptions, InvoluteCurve, Kinematics, Node, NodeStatus,
 };
 use super::involute::{Flank, InvoluteHelicoid};
 use crate::error::{Error, Result};
@@ -204,10 +203,10 @@ pub fn grinding_grid(drive: &Drive, opts: &GridOptions, wheel_radius_mm: Option<
     let scale = sh.pitch_radius;
     let wheels: Vec<GrindingWheel> =
         Flank::BOTH.iter().map(|&f| GrindingWheel::new(drive, f, rg)).collect::<Result<_>>()?;
-    let jobs: Vec<(usize, usize)> = (0..2).flat_map(|f| (0..opts.n_radial).map(move |i| (f, i))).collect();
-    let lines: Vec<Vec<Node>> = crate::parallel::run_in_pool(opts.threads, || {
-        jobs.par_iter()
-            .map(|&(f, i)| {
+    let limits: Vec<Option<f64>> =
+        Flank::BOTH.iter().map(|&fl| super::limits::inner_limit_flank(drive, fl).ok().flatten()).collect();
+    let cols = crate::parallel::run_in_pool(opts.threads, || {
+        let mut cols = grid_lines(&Flank::BOTH, opts.n_radial, nh, |f, i| {
                 let flank = Flank::BOTH[f];
                 let wheel = &wheels[f];
                 let curve = InvoluteCurve::new(&sh, flank);
@@ -248,22 +247,11 @@ pub fn grinding_grid(drive: &Drive, opts: &GridOptions, wheel_radius_mm: Option<
                     out[j] = Some((node, node.converged));
                 }
                 out.into_iter().map(|o| o.expect("visited").0).collect()
-            })
-            .collect()
+        });
+        super::face_gear::classify(drive, &mut cols, &radii, nh, &limits);
+        cols
     })?;
-    let mut nodes: Vec<Node> = lines.into_iter().flatten().collect();
-    let limits: Vec<Option<f64>> =
-        Flank::BOTH.iter().map(|&fl| super::limits::inner_limit_flank(drive, fl).ok().flatten()).collect();
-    crate::parallel::run_in_pool(opts.threads, || super::face_gear::classify(drive, &mut nodes, &radii, nh, &limits))?;
-    let per = opts.n_radial * nh;
-    let mut kept = Vec::with_capacity(per * opts.flanks.len());
-    let mut kept_limits = Vec::new();
-    for fl in &opts.flanks {
-        let f = if *fl == Flank::Plus { 0 } else { 1 };
-        kept.extend_from_slice(&nodes[f * per..(f + 1) * per]);
-        kept_limits.push(limits[f]);
-    }
-    Ok(FaceGearGrid { n_radial: opts.n_radial, n_height: nh, flanks: opts.flanks.clone(), nodes: kept, inner_limits: kept_limits })
+    Ok(keep_flanks(cols, &limits, opts))
 }
 
 #[cfg(test)]
@@ -299,7 +287,7 @@ mod tests {
             let a = face_gear_grid(&d, &o).unwrap();
             let b = grinding_grid(&d, &o, None).unwrap();
             let mut worst: f64 = 0.0;
-            for (x, y) in a.nodes.iter().zip(&b.nodes) {
+            for (x, y) in a.nodes().iter().zip(&b.nodes()) {
                 assert!(x.converged && y.converged);
                 let dist = (0..3).map(|k| (x.point[k] - y.point[k]).powi(2)).sum::<f64>().sqrt();
                 worst = worst.max(dist);

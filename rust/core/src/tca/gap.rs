@@ -360,7 +360,7 @@ pub fn gap_analysis(
                     drive,
                     phi1[a] - k_pair as f64 * tau,
                     phi2[a] - k_pair as f64 * pitch2,
-                    nd,
+                    &nd,
                 ) {
                     if m <= best.0 + 1e-12 {
                         refined = m;
