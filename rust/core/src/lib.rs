@@ -9,6 +9,7 @@
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
+pub mod memory;
 pub mod parallel;
 pub mod stiffness;
 pub mod tca;

@@ -77,6 +77,7 @@ use std::mem::MaybeUninit;
 use super::drive::Drive;
 use super::involute::{Flank, InvoluteHelicoid};
 use crate::error::{Error, Result};
+use crate::memory::vec_with_huge_pages;
 
 /// Status of a surface node. Nodes are never dropped: each carries one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -706,13 +707,13 @@ impl PendingColumns {
     fn new(n: usize) -> Self {
         PendingColumns {
             n,
-            f64s: (0..GridColumns::F64_NAMES.len()).map(|_| Vec::with_capacity(n)).collect(),
-            det: Vec::with_capacity(n),
-            converged: Vec::with_capacity(n),
-            flank: Vec::with_capacity(n),
-            status: Vec::with_capacity(n),
-            i_radial: Vec::with_capacity(n),
-            j_height: Vec::with_capacity(n),
+            f64s: (0..GridColumns::F64_NAMES.len()).map(|_| vec_with_huge_pages(n)).collect(),
+            det: vec_with_huge_pages(n),
+            converged: vec_with_huge_pages(n),
+            flank: vec_with_huge_pages(n),
+            status: vec_with_huge_pages(n),
+            i_radial: vec_with_huge_pages(n),
+            j_height: vec_with_huge_pages(n),
         }
     }
 
