@@ -34,12 +34,14 @@ import numpy as np
 import polars as pl
 
 from . import _core
+from ._tables import code_names
 from ._validate import check_choice, check_float, check_int
 from .drive import FaceGearDrive
 
 FLANKS = ("plus", "minus")
 GENERATIONS = ("shaper", "grinding")
 STATUSES = ("ok", "no_convergence", "undercut", "pointed", "outside_tooth")
+SURFACES = ("working", "fillet")
 
 
 def _check_drive(drive: object) -> FaceGearDrive:
@@ -58,21 +60,6 @@ def _check_flanks(flanks: object) -> tuple[str, ...]:
     if not items or len(set(items)) != len(items):
         raise ValueError(f"flanks = {flanks!r} is invalid: allowed one or both of 'plus', 'minus', each once")
     return tuple(check_choice("flanks", f, FLANKS) for f in items)
-
-
-def _names(name: str, codes: np.ndarray, names: tuple[str, ...]) -> pl.Series:
-    """Code column -> string column, mapped inside polars (no Python objects per row)."""
-    if codes.size == 0:
-        return pl.Series(name, [], dtype=pl.String)
-    # Flank and surface codes come in a few long runs: repeat each run's name.
-    starts = np.concatenate([[0], np.flatnonzero(np.diff(codes)) + 1])
-    if starts.size <= 16:
-        ends = np.concatenate([starts[1:], [codes.size]])
-        parts = [
-            pl.repeat(names[int(codes[a])], int(b - a), eager=True, dtype=pl.String) for a, b in zip(starts, ends)
-        ]
-        return pl.concat(parts).alias(name)
-    return pl.Series(name, names, dtype=pl.String).gather(codes.astype(np.uint32))
 
 
 def _check_threads(threads: object) -> int | None:
@@ -109,7 +96,7 @@ def face_gear_surface(
 
     Columns (frame S2 of the module docstring):
 
-    - flank (str "plus"/"minus"), surface (str "working"/"fillet"),
+    - flank (Enum "plus"/"minus"), surface (Enum "working"/"fillet"),
       i_radial, j_height (int);
     - x_mm, y_mm, z_mm: the point, mm; nx, ny, nz: unit normal out of the
       face-gear metal;
@@ -120,7 +107,7 @@ def face_gear_surface(
       and the shaper rotation;
     - residual: the equation of meshing n . ((omega_s - omega_2) x r) with the
       unit normal and unit shaper speed, in mm (mm per rad);
-    - status (str): "ok"; "no_convergence" (Newton failed: the row holds the
+    - status (Enum): "ok"; "no_convergence" (Newton failed: the row holds the
       last iterate or its neighbour's values); "undercut" (past the singular
       line of the envelope, at R below the inner limit L1); "pointed" (the two
       flanks have crossed below this height: past the pointing limit L2);
@@ -149,14 +136,11 @@ def face_gear_surface(
     cols = _core.face_gear_surface_columns(
         drive, n_radial, n_height, list(fl), generation, include_fillet, threads, wheel
     )
-    flank_code = cols.pop("flank_code")
-    status_code = cols.pop("status_code")
-    surface_code = cols.pop("surface_code")
-    df = pl.DataFrame(cols)
-    return df.with_columns(
-        _names("flank", flank_code, FLANKS),
-        _names("surface", surface_code, ("working", "fillet")),
-        _names("status", status_code, STATUSES),
+    # The three name columns are built by polars in parallel (see code_names).
+    return pl.DataFrame(cols).with_columns(
+        code_names("flank_code", FLANKS, "flank"),
+        code_names("surface_code", SURFACES, "surface"),
+        code_names("status_code", STATUSES, "status"),
     ).select(
         "flank", "surface", "i_radial", "j_height", "x_mm", "y_mm", "z_mm", "nx", "ny", "nz", "R_mm", "h_mm",
         "theta_rad", "z_shaper_mm", "phi_shaper_rad", "residual", "status",

@@ -38,6 +38,7 @@ import numpy as np
 import polars as pl
 
 from . import _core
+from ._tables import code_names
 from ._validate import check_choice, check_float, check_int
 from .drive import FaceGearDrive
 
@@ -303,7 +304,7 @@ def pinion_surface(
     and planes z1 = z_j (j_face uniform over [-b_1/2, b_1/2]; see PinionLayout).
     Rows: flank (plus first), then i_profile, then j_face. Columns:
 
-    - flank (str): "plus" or "minus".
+    - flank (Enum): "plus" or "minus".
     - i_profile, j_face (int): grid indices.
     - x_mm, y_mm, z_mm: the point in S1, mm.
     - nx, ny, nz: unit normal out of the pinion's metal (into the tooth space), S1.
@@ -316,7 +317,7 @@ def pinion_surface(
       direction, at which this point's contact line carries the contact (first order), rad.
     - residual: |equation of meshing| at the node (unit rack normal dotted with the
       relative velocity per unit rate of psi), mm.
-    - status (str): "ok"; "no_convergence" (Newton failed, e.g. a radius near the base
+    - status (Enum): "ok"; "no_convergence" (Newton failed, e.g. a radius near the base
       circle that a strongly modified flank does not reach; numbers are the last iterate);
       or "outside_tooth" (generated beyond the rack's flank, past the tooth's centre line
       where the tooth is pointed, or cut away by the rack's tip: undercut).
@@ -335,10 +336,9 @@ def pinion_surface(
         "flank", "i_profile", "j_face", "x_mm", "y_mm", "z_mm", "nx", "ny", "nz", "r_mm",
         "u_rack_mm", "l_rack_mm", "psi_rad", "phi1_rad", "residual", "status",
     ]  # fmt: skip
-    # Code -> name in polars (vectorised in Rust), not through numpy string arrays.
+    # Code -> name in polars, not through numpy string arrays.
     return pl.DataFrame({k: cols[k] for k in order}).with_columns(
-        pl.col("flank").replace_strict(dict(enumerate(_FLANKS)), return_dtype=pl.String),
-        pl.col("status").replace_strict(dict(enumerate(_STATUS)), return_dtype=pl.String),
+        code_names("flank", _FLANKS), code_names("status", _STATUS)
     )
 
 

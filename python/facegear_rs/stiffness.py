@@ -331,7 +331,7 @@ def face_gear_sections_from_surface(surface: pl.DataFrame, drive: FaceGearDrive)
         tab = tab.filter(pl.col("surface") == "working")
     if "status" in tab.columns:
         st = tab["status"]
-        tab = tab.filter(st == "ok") if st.dtype == pl.Utf8 else tab.filter(st == 0)
+        tab = tab.filter(st == 0) if st.dtype.is_integer() else tab.filter(st.cast(pl.String) == "ok")
     g = math.radians(drive.shaft_angle_deg)
     root = drive.shaper_pitch_radius_mm + drive.dedendum_coefficient * drive.module_mm
     out_r: list[float] = []

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import polars as pl
 
 from . import _core
+from ._tables import code_names
 from ._validate import check_choice, check_float, check_int
 from .drive import FaceGearDrive
 from .pinion import Modification
@@ -149,7 +150,7 @@ def tca(
       radial direction, about the pinion's outward normal, deg in (-90, 90].
     - major_x2, major_y2, major_z2: major axis direction, S2.
     - residual_mm: max residual of the seven equations, mm.
-    - status (str): "ok", or where the contact point has left the real tooth surface
+    - status (Enum): "ok", or where the contact point has left the real tooth surface
       (never silently extrapolated): "edge_face_gear_inner" / "edge_face_gear_outer"
       (outside the face width), "edge_face_gear_tip", "edge_face_gear_root" (below the
       working surface: in the fillet), "edge_pinion_tip", "edge_pinion_root" (below the
@@ -188,9 +189,7 @@ def tca(
         rng,
         t,
     )
-    df = pl.DataFrame(dict(table)).with_columns(
-        pl.col("status").replace_strict(dict(enumerate(_STATUS)), return_dtype=pl.String)
-    )
+    df = pl.DataFrame(dict(table)).with_columns(code_names("status", _STATUS))
     return TCAResult(
         table=df,
         contact_ratio=float(info["contact_ratio"]),
