@@ -27,13 +27,19 @@ def timed(fn, repeats: int) -> float:  # type: ignore[no-untyped-def]
 
 
 def timed_both(fn, repeats: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
-    """Median wall time and median process CPU time (all threads) of `repeats` calls."""
+    """Median wall time and median process CPU time (all threads) of `repeats` calls.
+
+    The clock stops when the call returns: the result is released after it
+    (freeing ~120 MB of columns is the caller's business, not the gridding's),
+    for the Rust and the numpy runs alike.
+    """
     ts, cs = [], []
     for _ in range(repeats):
         c0, t0 = time.process_time(), time.perf_counter()
-        fn()
+        result = fn()
         ts.append(time.perf_counter() - t0)
         cs.append(time.process_time() - c0)
+        del result
     return statistics.median(ts), statistics.median(cs)
 
 
@@ -195,15 +201,15 @@ def main() -> None:
     n = 2 * a.n_radial * a.n_height
     fg.face_gear_surface(d, 8, 8)  # warm-up
 
-    def rust(threads: int) -> None:
-        fg.face_gear_surface(d, a.n_radial, a.n_height, threads=threads)
+    def rust(threads: int) -> object:
+        return fg.face_gear_surface(d, a.n_radial, a.n_height, threads=threads)
 
     load0 = os.getloadavg()
 
     # 1 thread and all cores alternate, so that a change of the machine's load
     # during the run affects both alike; medians over the repeats.
-    def kernel(threads: int) -> None:
-        fg._core.face_gear_surface_columns(d, a.n_radial, a.n_height, ["plus", "minus"], "shaper", False, threads)
+    def kernel(threads: int) -> object:
+        return fg._core.face_gear_surface_columns(d, a.n_radial, a.n_height, ["plus", "minus"], "shaper", False, threads, None)
 
     runs: dict[str, list[tuple[float, float]]] = {"t1": [], "tn": [], "k1": [], "kn": []}
     for _ in range(a.repeats):
