@@ -166,8 +166,8 @@ def face_gear_grid(
     shape = (2, n_radial, n_height)
     pts = df.select("x_mm", "y_mm", "z_mm").to_numpy().reshape(*shape, 3)
     nrm = df.select("nx", "ny", "nz").to_numpy().reshape(*shape, 3)
-    # The Enum's physical codes are the indices into STATUSES.
-    st = df["status"].to_physical().cast(pl.Int8).to_numpy().reshape(shape)
+    lookup = {s: k for k, s in enumerate(STATUSES)}
+    st = df["status"].replace_strict(lookup, return_dtype=pl.Int8).to_numpy().reshape(shape)
     return pts, nrm, st
 
 
