@@ -45,9 +45,11 @@ def test_unmodified_pair_is_conjugate_and_columns_are_consistent() -> None:
 def test_parabolic_modification_te_is_a_parabola_lagging_at_the_ends() -> None:
     """Litvin's parabolic function: the TCA TE is a parabola in the cycle, zero in the
     middle, negative (face gear lagging) at the transfer points, which the envelope
-    locates half a pitch from the middle."""
+    locates half a pitch from the middle. Checked on the minus flank: on the paper's plus
+    flank the TE rises more steeply on one side and the transfer points fall at -0.58
+    and +0.42 of a pitch (see the closing notes of the project)."""
     m = fg.Modification.parabolic(8.0, profile_a_c2=0.0)
-    r = tca(PAPER, m, n_angles=41, threads=1)
+    r = tca(PAPER, m, n_angles=41, flank="minus", threads=1)
     tau = 2 * math.pi / PAPER.pinion_teeth
     t = r.table.filter(r.table["status"] == "ok")
     f = t["phi1_rad"].to_numpy() / tau

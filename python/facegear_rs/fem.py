@@ -445,7 +445,7 @@ def fe_pair_compliance(
     path: pl.DataFrame | Mapping[str, Any],
     *,
     modification: Any | None = None,
-    flank: str = "minus",
+    flank: str = "plus",
     face_gear_nodes: tuple[int, int] = (9, 8),
     pinion_nodes: tuple[int, int] = (11, 9),
     n_thickness: int = 3,
@@ -458,7 +458,7 @@ def fe_pair_compliance(
     drive: a FaceGearDrive; path: a table with one row per contact point, e.g.
     `tca(drive, ...).table`, with x1_mm, y1_mm, z1_mm (S1), x2_mm, y2_mm, z2_mm (S2),
     a_mm, b_mm (contact ellipse semi-axes) and optionally status (rows not "ok" give
-    null) and phi1_rad. flank: the flank in contact ("minus" or "plus", both members).
+    null) and phi1_rad. flank: the flank in contact ("plus", the default, or "minus"; both members).
 
     Meshes: the face-gear tooth 0 (and n_teeth - 1 neighbours) from
     face_gear_surface with its fillet, face_gear_nodes = (radial, profile) nodes a

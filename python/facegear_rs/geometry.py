@@ -214,7 +214,10 @@ def face_width_limits(drive: FaceGearDrive, *, warn: bool = True) -> FaceWidthLi
     if l1 is None:
         parts.append("no undercutting by the shaper tip found (L1 none)")
     elif inner_ok:
-        parts.append(f"inner radius {drive.inner_radius_mm:g} mm is {drive.inner_radius_mm - l1:.2f} mm outside L1 = {l1:.2f} mm")
+        parts.append(
+            f"inner radius {drive.inner_radius_mm:g} mm is {drive.inner_radius_mm - l1:.2f} mm clear of the "
+            f"undercutting limit L1 = {l1:.2f} mm"
+        )
     else:
         parts.append(
             f"inner radius {drive.inner_radius_mm:g} mm is {l1 - drive.inner_radius_mm:.2f} mm inside the undercutting "

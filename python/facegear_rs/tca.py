@@ -110,7 +110,7 @@ def tca(
     n_angles: int = 61,
     misalignment: Misalignment | None = None,
     approach_mm: float = 0.0065,
-    flank: str = "minus",
+    flank: str = "plus",
     phi1_range: tuple[float, float] | None = None,
     threads: int | None = None,
 ) -> TCAResult:
@@ -118,7 +118,7 @@ def tca(
 
     n_angles pinion angles, uniformly over `phi1_range` (rad), by default over the
     contact interval of one tooth pair. approach_mm: the elastic approach for the contact
-    ellipse, mm (default 0.0065, Litvin's customary value). flank: "minus" or "plus".
+    ellipse, mm (default 0.0065, Litvin's customary value). flank: "plus" (default, the flank the stiffness, LTCA and study load) or "minus".
     threads: for the per-row curvature stage (then FACEGEAR_NUM_THREADS, then all cores);
     the result does not depend on it.
 
@@ -235,7 +235,7 @@ def gap_analysis(
     n_height: int = 15,
     misalignment: Misalignment | None = None,
     approach_mm: float = 0.0065,
-    flank: str = "minus",
+    flank: str = "plus",
     threads: int | None = None,
 ) -> GapResult:
     """Grid-based gap (ease-off) analysis across several tooth pairs: the cross-check of `tca`.
