@@ -300,7 +300,7 @@ def _section_lists(table: Any) -> tuple[list[float], list[list[float]], list[lis
     xs: list[list[float]] = []
     ys: list[list[float]] = []
     for (r,), part in table.sort(["R_mm", "x_mm"]).group_by(["R_mm"], maintain_order=True):
-        radii.append(float(r))  # type: ignore[arg-type]
+        radii.append(float(r))
         xs.append(part["x_mm"].cast(pl.Float64).to_list())
         ys.append(part["half_thickness_mm"].cast(pl.Float64).to_list())
     return radii, xs, ys
