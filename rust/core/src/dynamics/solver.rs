@@ -502,6 +502,27 @@ fn integrate(model: &Model, sc: &Scaled, run: &RunSpec, opts: &SolverOptions, y_
         traj.e.push(e_s * bc);
     };
 
+    // Step onto the start of the next table segment at its node time: wrap
+    // to the next period (strobing the state; done after the last one), then
+    // the right-hand side there. Used after a node landing and when a located
+    // event ended exactly on the node; a macro so that it can leave the loop.
+    macro_rules! enter_next_segment {
+        ($outer:lifetime, $t_node:expr) => {
+            tau = $t_node;
+            j += 1;
+            if j == nseg {
+                j = 0;
+                n += 1;
+                traj.strobe.push(to_si(&z));
+                if n == periods {
+                    break $outer;
+                }
+            }
+            let nseg_ = sc.segments[j];
+            sc.rhs(&nseg_, mode, 0.0, &z, &mut k[0]);
+            evals += 1;
+        };
+    }
     let max_steps = opts.max_steps;
     'outer: loop {
         let seg = sc.segments[j];
@@ -510,19 +531,7 @@ fn integrate(model: &Model, sc: &Scaled, run: &RunSpec, opts: &SolverOptions, y_
         let dist = t_end_seg - tau;
         if dist <= 0.0 {
             // On the node already (a located event ended exactly there).
-            tau = t_end_seg;
-            j += 1;
-            if j == nseg {
-                j = 0;
-                n += 1;
-                traj.strobe.push(to_si(&z));
-                if n == periods {
-                    break 'outer;
-                }
-            }
-            let nseg_ = sc.segments[j];
-            sc.rhs(&nseg_, mode, 0.0, &z, &mut k[0]);
-            evals += 1;
+            enter_next_segment!('outer, t_end_seg);
             continue;
         }
         let mut landing = false;
@@ -683,19 +692,7 @@ fn integrate(model: &Model, sc: &Scaled, run: &RunSpec, opts: &SolverOptions, y_
             continue;
         }
         if landing {
-            tau = t_end_seg;
-            j += 1;
-            if j == nseg {
-                j = 0;
-                n += 1;
-                traj.strobe.push(to_si(&z));
-                if n == periods {
-                    break 'outer;
-                }
-            }
-            let nseg_ = sc.segments[j];
-            sc.rhs(&nseg_, mode, 0.0, &z, &mut k[0]);
-            evals += 1;
+            enter_next_segment!('outer, t_end_seg);
             // The proposal from the shortened step (its error is small, so
             // the PI factor grows it, by at most 10): after a jump of km the
             // old, larger proposal was rejected more often.
