@@ -56,14 +56,38 @@ def test_load_sums_to_the_normal_load(drive, standard, parabolic) -> None:  # ty
                                    (res.phases["te_unloaded_um"] + res.phases["approach_um"]).to_numpy(), rtol=1e-9)
 
 
-def test_a_pair_whose_gap_exceeds_the_approach_carries_nothing(parabolic) -> None:  # type: ignore[no-untyped-def]
+def test_a_pair_whose_gap_exceeds_the_approach_carries_nothing(drive, parabolic) -> None:  # type: ignore[no-untyped-def]
+    # with the teeth alone (body "elastic"): a pair carries load exactly when its gap is closed
+    alone = analytic_contact(drive, Modification.parabolic(), 1600.0, body="elastic", **COARSE)
+    for res, strict in ((alone, True), (parabolic, False)):
+        j = res.pairs.join(res.phases.select("phase", "approach_um"), on="phase")
+        open_ = j.filter(pl.col("gap_um") > pl.col("approach_um"))
+        closed = j.filter(pl.col("gap_um") < pl.col("approach_um") - 1e-6)
+        assert open_.height > 0, "the parabolic pinion should hold some engaged pair off"
+        assert (open_["load_N"] == 0.0).all()
+        if strict:
+            # every point of a pair lies at or above its smallest gap: a closed gap means load
+            assert (closed["load_N"] > 0.0).all()
+    # with the teeth coupled through their bodies (the default), a neighbour's load moves a tooth
+    # away from its mate: some pair with a closed gap is held off by its loaded neighbour
     j = parabolic.pairs.join(parabolic.phases.select("phase", "approach_um"), on="phase")
-    open_ = j.filter(pl.col("gap_um") > pl.col("approach_um"))
-    closed = j.filter(pl.col("gap_um") < pl.col("approach_um") - 1e-6)
-    assert open_.height > 0, "the parabolic pinion should hold some engaged pair off"
-    assert (open_["load_N"] == 0.0).all()
-    # every point of a pair lies at or above its smallest gap: a closed gap means load
-    assert (closed["load_N"] > 0.0).all()
+    held = j.filter((pl.col("gap_um") < pl.col("approach_um") - 1e-6) & (pl.col("load_N") == 0.0))
+    assert held.height > 0
+
+
+def test_coupling_the_teeth_through_their_bodies_softens_shared_contact_only(drive, standard) -> None:  # type: ignore[no-untyped-def]
+    # The body terms between teeth enter only where two pairs share the load: the single-pair
+    # stiffness is that of the teeth alone, the approach with two pairs loaded is larger.
+    alone = analytic_contact(drive, None, 1600.0, body="elastic", **COARSE)
+    np.testing.assert_allclose(standard.pair_stiffness["k_N_per_m"].to_numpy(),
+                               alone.pair_stiffness["k_N_per_m"].to_numpy(), rtol=1e-12)
+    two = (standard.phases["pairs_loaded"].to_numpy() >= 2) & (alone.phases["pairs_loaded"].to_numpy() >= 2)
+    assert two.sum() >= 3
+    ratio = standard.phases["approach_um"].to_numpy()[two] / alone.phases["approach_um"].to_numpy()[two]
+    assert (ratio > 1.01).all(), ratio
+    # and Sainsot's fitted foundation is softer than the elastic ring and layer (the FE's bodies)
+    sainsot = analytic_contact(drive, None, 1600.0, body="sainsot", **COARSE)
+    assert sainsot.mean_k_N_per_m < 0.95 * alone.mean_k_N_per_m
 
 
 def test_the_modification_changes_km_where_its_gaps_open(standard, parabolic) -> None:  # type: ignore[no-untyped-def]

@@ -181,6 +181,8 @@ def stiffness_coupled_contact(
     plane_strain: bool,
     pinion_hfi: float,
     face_gear_hfi: float,
+    body: str,
+    face_gear_rim_mm: float | None,
     flank: str,
     threads: int | None,
 ) -> tuple[_Columns, _Columns, _Columns, dict[str, float]]: ...
@@ -234,6 +236,17 @@ def stiffness_slice_terms(
     pinion_hfi: float,
     face_gear_hfi: float,
 ) -> dict[str, float]: ...
+def stiffness_body_root_compliance(
+    kind: str,
+    radius_mm: float,
+    depth_mm: float,
+    n_teeth: int,
+    root_width_mm: float,
+    youngs_modulus_mpa: float,
+    poissons_ratio: float,
+    plane_strain: bool,
+    offsets: list[int],
+) -> npt.NDArray[np.float64]: ...
 def stiffness_weber_line_compliance(
     q_n_per_mm: float, r_mm: float, h1_mm: float, h2_mm: float, youngs_modulus_mpa: float, poissons_ratio: float
 ) -> float: ...

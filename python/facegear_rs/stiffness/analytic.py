@@ -58,6 +58,7 @@ from ..tca.design_check import contact_interval, resolve_modification
 from ..tca.unloaded import Misalignment, tca
 
 __all__ = [
+    "BODY_MODELS",
     "AnalyticContact",
     "ContactPath",
     "HertzContact",
@@ -80,6 +81,13 @@ __all__ = [
     "superpose",
     "touch_interval",
 ]
+
+#: Bodies under the tooth roots of `analytic_contact` (``body``): "coupled" (default: the
+#: elastic bodies of `facegear_rs.stiffness.body`, the pinion's ring on its bore and the face
+#: gear's rim layer on its back plane, the teeth of a member coupled through them), "elastic"
+#: (the same bodies, each tooth alone) and "sainsot" (Sainsot et al. 2004's fitted foundation
+#: for h_fi, each tooth alone).
+BODY_MODELS = ("coupled", "elastic", "sainsot")
 
 PATH_COLUMNS = ("t_pitch", "R_mm", "width_mm", "pinion_radius_mm", "face_gear_height_mm", "gap_mm")
 
@@ -815,6 +823,8 @@ def analytic_contact(
     plane_strain: bool = True,
     pinion_hfi: float = 2.0,
     face_gear_hfi: float = 2.0,
+    body: str = "coupled",
+    face_gear_rim_mm: float | None = None,
     flank: Flank = DEFAULT_FLANK,
     threads: int | None = None,
 ) -> AnalyticContact:
@@ -867,6 +877,9 @@ def analytic_contact(
     check_bool("plane_strain", plane_strain)
     pinion_hfi = check_float("pinion_hfi", pinion_hfi, 1.0, 10.0)
     face_gear_hfi = check_float("face_gear_hfi", face_gear_hfi, 1.0, 10.0)
+    body = check_choice("body", body, BODY_MODELS)
+    if face_gear_rim_mm is not None:
+        face_gear_rim_mm = check_float("face_gear_rim_mm", face_gear_rim_mm, 0.0, math.inf, True, True)
     threads = check_threads(threads)
     load = normal_load_N(drive, torque)
     path = contact_path(drive, n_slices=24, n_path=max(121, 8 * n_angles + 1), flank=flank)
@@ -876,7 +889,8 @@ def analytic_contact(
     t_mid = 0.5 * (first + last)
     ph, pr, sp, info = _core.stiffness_coupled_contact(
         drive, mod, mis, phi_mid, t_mid, path.engagement_ratio, load, n_angles, n_slices, n_height,
-        zone_mm, bool(coupling), bool(plane_strain), pinion_hfi, face_gear_hfi, flank, threads,
+        zone_mm, bool(coupling), bool(plane_strain), pinion_hfi, face_gear_hfi, body, face_gear_rim_mm, flank,
+        threads,
     )
     # face-gear rotation per um of normal approach: (N1 / N2) / R1, R1 = r_b1 cos(beta_b)
     per_um = drive.pinion_teeth / drive.face_gear_teeth / drive.moment_arm_mm(drive.pinion_pitch_radius_mm) * 1e-3

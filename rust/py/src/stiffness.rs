@@ -7,7 +7,7 @@ use crate::Result;
 use facegear_core::geometry::{Drive, Flank};
 use facegear_core::stiffness::mesh::ContactModel;
 use facegear_core::geometry::modification::Modification;
-use facegear_core::stiffness::{coupled, hertz, iso6336, mesh, tooth};
+use facegear_core::stiffness::{body, coupled, hertz, iso6336, mesh, tooth};
 use facegear_core::tca::Misalignment;
 use facegear_core::Error;
 use pyo3::prelude::*;
@@ -401,7 +401,7 @@ fn stiffness_effective_modulus_mpa(
 /// (phases, pairs, single-pair, figures) for a total normal load (N).
 #[pyfunction]
 #[pyo3(signature = (drive, modification, misalignment, phi_mid_rad, t_mid, engagement_ratio, load_n, n_angles,
-    n_radial, n_height, zone_mm, coupling, plane_strain, pinion_hfi, face_gear_hfi, flank, threads))]
+    n_radial, n_height, zone_mm, coupling, plane_strain, pinion_hfi, face_gear_hfi, body, face_gear_rim_mm, flank, threads))]
 #[allow(clippy::too_many_arguments)]
 fn stiffness_coupled_contact<'py>(
     py: Python<'py>,
@@ -420,9 +420,17 @@ fn stiffness_coupled_contact<'py>(
     plane_strain: bool,
     pinion_hfi: Real,
     face_gear_hfi: Real,
+    body: &str,
+    face_gear_rim_mm: Option<Real>,
     flank: Wrap<Flank>,
     threads: Threads,
 ) -> Result<FourDicts<'py>> {
+    let body = match body {
+        "coupled" => coupled::BodyModel::Coupled,
+        "elastic" => coupled::BodyModel::Elastic,
+        "sainsot" => coupled::BodyModel::Sainsot,
+        _ => return Err(Error::invalid("body", body, "\"coupled\", \"elastic\" or \"sainsot\"").into()),
+    };
     let (d, m) = (drive.0, modification.0);
     let origin = coupled::PhaseOrigin { phi_mid: phi_mid_rad.0, t_mid: t_mid.0, engagement_ratio: engagement_ratio.0 };
     let o = coupled::CoupledOptions {
@@ -434,6 +442,8 @@ fn stiffness_coupled_contact<'py>(
         plane_strain,
         pinion_hfi: pinion_hfi.0,
         face_gear_hfi: face_gear_hfi.0,
+        body,
+        face_gear_rim_mm: face_gear_rim_mm.map_or(f64::NAN, |r| r.0),
         flank: flank.0,
         misalignment: misalignment.0,
         threads: threads.0,
@@ -472,10 +482,41 @@ fn stiffness_coupled_contact<'py>(
     Ok((ph.finish(), pr.finish(), sp.finish(), info))
 }
 
+/// Root compliances G(m) of a plane gear body (core `stiffness::body`): a flat
+/// array of len(offsets) * 9 (row-major 3 x 3 per offset).
+#[pyfunction]
+#[pyo3(signature = (kind, radius_mm, depth_mm, n_teeth, root_width_mm, youngs_modulus_mpa, poissons_ratio, plane_strain, offsets))]
+#[allow(clippy::too_many_arguments)]
+fn stiffness_body_root_compliance<'py>(
+    py: Python<'py>,
+    kind: &str,
+    radius_mm: Real,
+    depth_mm: Real,
+    n_teeth: u32,
+    root_width_mm: Real,
+    youngs_modulus_mpa: Real,
+    poissons_ratio: Real,
+    plane_strain: bool,
+    offsets: Vec<i64>,
+) -> Result<Bound<'py, PyArray1<f64>>> {
+    let mat = tooth::Material { youngs_modulus_mpa: youngs_modulus_mpa.0, poissons_ratio: poissons_ratio.0, plane_strain };
+    let (r, d, w) = (radius_mm.0, depth_mm.0, root_width_mm.0);
+    let out = py.detach(|| -> facegear_core::error::Result<Vec<f64>> {
+        let b = match kind {
+            "ring" => body::Body::ring(r, r - d, n_teeth, mat)?,
+            "layer" => body::Body::layer(d, n_teeth, mat)?,
+            _ => return Err(Error::invalid("kind", kind, "\"ring\" or \"layer\"")),
+        };
+        Ok(b.root_compliances(r, w, &offsets)?.iter().flat_map(|g| g.iter().flatten().copied().collect::<Vec<f64>>()).collect())
+    })?;
+    Ok(out.into_pyarray(py))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stiffness_coupled_contact, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_slice_compliance, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_slice_terms, m)?)?;
+    m.add_function(wrap_pyfunction!(stiffness_body_root_compliance, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_contact_path, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_superpose, m)?)?;

@@ -87,6 +87,7 @@
 //!
 //! Units: mm, N, MPa inside; k in N/m in the outputs.
 
+use super::body::Body;
 use super::hertz::weber_line_compliance;
 use super::mesh::{Model, StiffnessOptions};
 use super::tooth::{beam_compliance, foundation_compliance, Material, SliceLoad, ToothSection};
@@ -97,6 +98,7 @@ use crate::parallel::run_in_pool;
 use crate::tca::gap_field::{gap_field, FieldOptions, FieldStatus, GapField};
 use crate::tca::Misalignment;
 use nalgebra::{DMatrix, DVector};
+use std::ops::AddAssign;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -118,9 +120,28 @@ pub struct CoupledOptions {
     pub plane_strain: bool,
     pub pinion_hfi: f64,
     pub face_gear_hfi: f64,
+    /// The members' bodies under the tooth roots (module doc, "Bodies").
+    pub body: BodyModel,
+    /// Face-gear rim below the roots for the elastic bodies (its layer's
+    /// thickness), mm; NaN: the tooth depth (the loaded TCA's FE rim).
+    pub face_gear_rim_mm: f64,
     pub flank: Flank,
     pub misalignment: Misalignment,
     pub threads: Option<usize>,
+}
+
+/// How the members' bodies under the tooth roots are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyModel {
+    /// The elastic bodies (`body::Body`: the pinion's ring on its bore, the
+    /// face gear's rim layer on its back plane), the teeth of a member coupled
+    /// through them.
+    Coupled,
+    /// The same bodies, each tooth alone (its own root compliance only).
+    Elastic,
+    /// Sainsot, Velex & Duverger's fitted foundation (h_fi of each member),
+    /// each tooth alone.
+    Sainsot,
 }
 
 impl Default for CoupledOptions {
@@ -135,6 +156,8 @@ impl Default for CoupledOptions {
             plane_strain: true,
             pinion_hfi: 2.0,
             face_gear_hfi: 2.0,
+            body: BodyModel::Coupled,
+            face_gear_rim_mm: f64::NAN,
             flank: Flank::Plus,
             misalignment: Misalignment::default(),
             threads: None,
@@ -158,6 +181,9 @@ impl CoupledOptions {
         check_range("zone_mm", self.zone_mm, 0.0, 1.0, true, false)?;
         check_range("pinion_hfi", self.pinion_hfi, 1.0, 10.0, false, false)?;
         check_range("face_gear_hfi", self.face_gear_hfi, 1.0, 10.0, false, false)?;
+        if !self.face_gear_rim_mm.is_nan() {
+            check_range("face_gear_rim_mm", self.face_gear_rim_mm, 0.0, f64::INFINITY, true, true)?;
+        }
         self.misalignment.validate()?;
         Ok(())
     }
@@ -335,6 +361,17 @@ struct PairSlices {
     h1: Vec<f64>,
     h2: Vec<f64>,
     w_n: Vec<f64>,
+    /// Slice widths along the face (mm), face-gear radii (mm) and the
+    /// bodies' unit root loads (`root_load`) of all the valleys' slices.
+    w_z: Vec<f64>,
+    radius: Vec<f64>,
+    g_pin: Vec<[f64; 3]>,
+    g_face: Vec<[f64; 3]>,
+    /// Per member: the force through each slice to its root (valleys x
+    /// rows) under a unit load at a row (the chain's load spread, identity
+    /// without the coupling along the face).
+    spread_pin: DMatrix<f64>,
+    spread_face: DMatrix<f64>,
 }
 
 /// One member's chain along the face: slice compliances (normal, mm/N per
@@ -384,6 +421,96 @@ impl Chain {
     }
 }
 
+/// Largest tooth offset between pairs engaged together whose coupling
+/// through the bodies is tabulated.
+const MAX_TOOTH_OFFSET: i64 = 4;
+/// Radii of the face-gear body's table over the face width.
+const FACE_BODY_RADII: usize = 17;
+
+/// Root compliances of both members' elastic bodies (module doc, "Bodies"):
+/// G(m) for m = -MAX_TOOTH_OFFSET..=MAX_TOOTH_OFFSET (index m + MAX).
+struct Bodies {
+    pinion: Vec<[[f64; 3]; 3]>,
+    /// Face gear: at the radii `face_r` (increasing), linear in between.
+    face_r: Vec<f64>,
+    face: Vec<Vec<[[f64; 3]; 3]>>,
+}
+
+impl Bodies {
+    fn new(m: &Model, drive: &Drive, opts: &CoupledOptions) -> Result<Bodies> {
+        let offs: Vec<i64> = (-MAX_TOOTH_OFFSET..=MAX_TOOTH_OFFSET).collect();
+        let b = m.pinion.root_radius;
+        let ring = Body::ring(b, b / opts.pinion_hfi, drive.pinion_teeth, m.mat)?;
+        let pinion = ring.root_compliances(b, 2.0 * m.pinion.section.half_thickness_mm[0], &offs)?;
+        let rim = if opts.face_gear_rim_mm.is_nan() { m.addendum + m.dedendum } else { opts.face_gear_rim_mm };
+        let layer = Body::layer(rim, drive.face_gear_teeth, m.mat)?;
+        let (r0, r1) = (drive.inner_radius_mm, drive.outer_radius_mm);
+        let (mut face_r, mut face) = (vec![], vec![]);
+        for i in 0..FACE_BODY_RADII {
+            let r = r0 + (r1 - r0) * i as f64 / (FACE_BODY_RADII - 1) as f64;
+            if let Some(rack) = m.rack(r) {
+                face_r.push(r);
+                face.push(layer.root_compliances(r, 2.0 * rack.section.half_thickness_mm[0], &offs)?);
+            }
+        }
+        if face_r.is_empty() {
+            return Err(Error::Numerical { what: "face-gear body".into(), detail: "no face-gear tooth section on the face width".into() });
+        }
+        Ok(Bodies { pinion, face_r, face })
+    }
+
+    fn index(off: i64) -> Result<usize> {
+        if off.abs() > MAX_TOOTH_OFFSET {
+            return Err(Error::Numerical {
+                what: "coupled contact".into(),
+                detail: format!("pairs {off} pitches apart are engaged together: the body coupling is tabulated to {MAX_TOOTH_OFFSET}"),
+            });
+        }
+        Ok((off + MAX_TOOTH_OFFSET) as usize)
+    }
+
+    fn pinion(&self, off: i64) -> Result<[[f64; 3]; 3]> {
+        Ok(self.pinion[Self::index(off)?])
+    }
+
+    /// Face-gear G(off) at radius r (clamped to the table's span).
+    fn face(&self, r: f64, off: i64) -> Result<[[f64; 3]; 3]> {
+        let k = Self::index(off)?;
+        let n = self.face_r.len();
+        if n == 1 || r <= self.face_r[0] {
+            return Ok(self.face[0][k]);
+        }
+        if r >= self.face_r[n - 1] {
+            return Ok(self.face[n - 1][k]);
+        }
+        let i = self.face_r.partition_point(|&x| x <= r) - 1;
+        let w = (r - self.face_r[i]) / (self.face_r[i + 1] - self.face_r[i]);
+        let (a, b) = (&self.face[i][k], &self.face[i + 1][k]);
+        let mut g = [[0.0; 3]; 3];
+        for p in 0..3 {
+            for q in 0..3 {
+                g[p][q] = a[p][q] + w * (b[p][q] - a[p][q]);
+            }
+        }
+        Ok(g)
+    }
+}
+
+/// The body's unit load of a slice load: (F_x, F_y, M) per unit normal load
+/// in the tooth's frame (x out of the root, y along the push: the bending
+/// component F cos(a), the compression F sin(a) towards the root, the moment
+/// F cos(a) u_f about the root centre, u_f where the load line crosses the
+/// centre line).
+fn root_load(load: SliceLoad) -> [f64; 3] {
+    let (sa, ca) = load.angle.sin_cos();
+    let uf = load.height_mm - load.offset_mm * load.angle.tan();
+    [-sa, ca, uf * ca]
+}
+
+fn quad(a: &[f64; 3], g: &[[f64; 3]; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|i| (0..3).map(|j| a[i] * g[i][j] * b[j]).sum::<f64>()).sum()
+}
+
 /// Distance of a face-gear point (S2) from the shaper axis in the meshing
 /// position of its section: |R cos(gamma) + h sin(gamma)|.
 fn shaper_distance(drive: &Drive, x2: [f64; 3]) -> f64 {
@@ -391,7 +518,7 @@ fn shaper_distance(drive: &Drive, x2: [f64; 3]) -> f64 {
     (r * drive.shaft_angle.cos() + x2[2] * drive.shaft_angle.sin()).abs()
 }
 
-fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bool) -> Result<Option<PairSlices>> {
+fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bool, bodies: Option<&Bodies>) -> Result<Option<PairSlices>> {
     // Keep the lines whose face-gear radius has a local rack (outside the shaper base circle).
     let v: Vec<Valley> = v.into_iter().filter(|x| m.rack(x.x2[0].hypot(x.x2[1])).is_some()).collect();
     if v.is_empty() {
@@ -419,6 +546,7 @@ fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bo
     let mut pin = Chain { z: vec![], c_slice: vec![], gp: vec![], b: vec![] };
     let mut face = Chain { z: vec![], c_slice: vec![], gp: vec![], b: vec![] };
     let (mut r_rel, mut h1, mut h2, mut w_n) = (vec![], vec![], vec![], vec![]);
+    let (mut g_pin, mut g_face, mut w_all) = (vec![], vec![], vec![]);
     for (i, x) in v.iter().enumerate() {
         let rack = m.rack(radius[i]).unwrap();
         let r1 = x.x1[0].hypot(x.x1[1]).clamp(m.pinion.base_radius.max(m.pinion.root_radius), m.pinion.tip_radius);
@@ -427,12 +555,23 @@ fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bo
         let lf = rack.load_at_distance(rho)?;
         let w_z = width[i] * m.dz_dr.abs();
         let z = (radius[i] - 0.5 * (drive.inner_radius_mm + drive.outer_radius_mm)) * m.dz_dr.abs();
-        for (chain, section, load, theta_f, hfi) in [
-            (&mut pin, &m.pinion.section, lp, m.pinion.theta_f(), m.opts.pinion_hfi),
-            (&mut face, &rack.section, lf, rack.section.half_thickness_mm[0] / radius[i], m.opts.face_gear_hfi),
+        let (gp_i, gf_i) = (root_load(lp), root_load(lf));
+        g_pin.push(gp_i);
+        g_face.push(gf_i);
+        w_all.push(w_z);
+        for (chain, section, load, theta_f, hfi, body) in [
+            (&mut pin, &m.pinion.section, lp, m.pinion.theta_f(), m.opts.pinion_hfi, bodies.map(|b| b.pinion(0)).transpose()?),
+            (&mut face, &rack.section, lf, rack.section.half_thickness_mm[0] / radius[i], m.opts.face_gear_hfi,
+             bodies.map(|b| b.face(radius[i], 0)).transpose()?),
         ] {
             let beam = beam_compliance(section, load, m.mat)?;
-            let found = foundation_compliance(section, load, theta_f, hfi, m.mat.youngs_modulus_mpa)?;
+            let found = match body {
+                Some(g) => {
+                    let u = root_load(load);
+                    quad(&u, &g, &u)
+                }
+                None => foundation_compliance(section, load, theta_f, hfi, m.mat.youngs_modulus_mpa)?,
+            };
             let total = beam.total() + found;
             let (gp, b) = plate_coefficients(section, load, m.mat, found, total)?;
             chain.z.push(z);
@@ -462,12 +601,30 @@ fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bo
     let invert = |k: DMatrix<f64>| -> Result<DMatrix<f64>> {
         k.cholesky().map(|c| c.inverse()).ok_or_else(|| Error::Numerical { what: "slice chain".into(), detail: "stiffness matrix not positive definite".into() })
     };
-    let c_all = invert(pin.stiffness(coupling))? + invert(face.stiffness(coupling))?;
+    let (inv_pin, inv_face) = (invert(pin.stiffness(coupling))?, invert(face.stiffness(coupling))?);
+    let c_all = &inv_pin + &inv_face;
     let g_own = line_minimum(&v);
     let rows: Vec<usize> = (0..n).filter(|&i| v[i].separation_mm - g_own < zone).collect();
     let c = DMatrix::from_fn(rows.len(), rows.len(), |a, b| c_all[(rows[a], rows[b])]);
+    // The force through slice s (to its root) under a unit load at row r: k_s (K^-1)_{s r}.
+    let spread = |inv: &DMatrix<f64>, ch: &Chain| DMatrix::from_fn(n, rows.len(), |s_, r| inv[(s_, rows[r])] / ch.c_slice[s_]);
+    let (spread_pin, spread_face) = (spread(&inv_pin, &pin), spread(&inv_face, &face));
     let pick = |x: &Vec<f64>| rows.iter().map(|&i| x[i]).collect::<Vec<f64>>();
-    Ok(Some(PairSlices { r_rel: pick(&r_rel), h1: pick(&h1), h2: pick(&h2), w_n: pick(&w_n), rows, valleys: v, c }))
+    Ok(Some(PairSlices {
+        r_rel: pick(&r_rel),
+        h1: pick(&h1),
+        h2: pick(&h2),
+        w_n: pick(&w_n),
+        w_z: w_all,
+        radius,
+        g_pin,
+        g_face,
+        spread_pin,
+        spread_face,
+        rows,
+        valleys: v,
+        c,
+    }))
 }
 
 /// Loads p (N, >= 0, summing to `load`) and approach delta (mm) of the
@@ -550,12 +707,14 @@ pub fn solve_contact(c: &DMatrix<f64>, g: &[f64], load: f64) -> Result<(Vec<f64>
 /// Solve the points of several pairs (their structural blocks, contact
 /// inputs and gaps) with Weber's load-dependent contact compliance updated
 /// from the solved loads. Returns the loads and the approach (mm).
-fn solve_with_contact(blocks: &[(&PairSlices, Vec<f64>)], load: f64, m: &Model, passes: usize) -> Result<(Vec<f64>, f64)> {
-    let n: usize = blocks.iter().map(|b| b.0.rows.len()).sum();
+fn solve_with_contact(blocks: &[(i64, &PairSlices, Vec<f64>)], load: f64, m: &Model, passes: usize, bodies: Option<&Bodies>) -> Result<(Vec<f64>, f64)> {
+    let n: usize = blocks.iter().map(|b| b.1.rows.len()).sum();
     let mut c = DMatrix::<f64>::zeros(n, n);
     let (mut g, mut r_rel, mut h1, mut h2, mut w_n) = (vec![], vec![], vec![], vec![], vec![]);
     let mut at = 0;
-    for (ps, gaps) in blocks {
+    let mut starts = Vec::with_capacity(blocks.len());
+    for (_, ps, gaps) in blocks {
+        starts.push(at);
         let k = ps.rows.len();
         c.view_mut((at, at), (k, k)).copy_from(&ps.c);
         g.extend_from_slice(gaps);
@@ -564,6 +723,40 @@ fn solve_with_contact(blocks: &[(&PairSlices, Vec<f64>)], load: f64, m: &Model, 
         h2.extend_from_slice(&ps.h2);
         w_n.extend_from_slice(&ps.w_n);
         at += k;
+    }
+    // The teeth of a member coupled through its body, slice by slice (the
+    // points of two pairs on one radial line; module doc, "Bodies"): a load on
+    // pair b's tooth moves pair a's, on the pinion (a - b) pitches against the
+    // push, on the face gear along it.
+    if let Some(bd) = bodies {
+        let cos2 = m.cos_bb * m.cos_bb;
+        for (ia, (ja, pa, _)) in blocks.iter().enumerate() {
+            for (ib, (jb, pb, _)) in blocks.iter().enumerate() {
+                if ia == ib {
+                    continue;
+                }
+                let d = ja - jb;
+                let gp = bd.pinion(-d)?;
+                // Root forces of pair b's slices under its row loads move pair a's roots on the
+                // same radial line; pair a's rows feel them through their own spread (reciprocity).
+                let mut block = DMatrix::<f64>::zeros(pa.rows.len(), pb.rows.len());
+                for (sa, va) in pa.valleys.iter().enumerate() {
+                    let Some(sb) = pb.valleys.iter().position(|vb| vb.line == va.line) else { continue };
+                    let gf = bd.face(0.5 * (pa.radius[sa] + pb.radius[sb]), d)?;
+                    let w = 0.5 * (pa.w_z[sa] + pb.w_z[sb]);
+                    // each member's root motion through its own chains' spread
+                    let xp = quad(&pa.g_pin[sa], &gp, &pb.g_pin[sb]) * cos2 / w;
+                    let xf = quad(&pa.g_face[sa], &gf, &pb.g_face[sb]) * cos2 / w;
+                    let (ua, ub) = (pa.spread_pin.row(sa), pb.spread_pin.row(sb));
+                    let (fa, fb) = (pa.spread_face.row(sa), pb.spread_face.row(sb));
+                    block += ua.transpose() * ub * xp + fa.transpose() * fb * xf;
+                }
+                c.view_mut((starts[ia], starts[ib]), (pa.rows.len(), pb.rows.len())).add_assign(&block);
+            }
+        }
+        // Reciprocity holds exactly for equal slices; symmetrise the rest (the slices' widths and radii).
+        let ct = c.transpose();
+        c = 0.5 * (&c + ct);
     }
     let gmin = g.iter().cloned().fold(f64::INFINITY, f64::min);
     let touching: f64 = (0..n).filter(|&i| g[i] <= gmin + 1e-6).map(|i| w_n[i]).sum();
@@ -665,6 +858,11 @@ pub fn coupled_contact(drive: &Drive, modification: &Modification, origin: Phase
     }
     check_range("engagement_ratio", origin.engagement_ratio, 0.0, 100.0, true, false)?;
     let m = Model::new(drive, opts.stiffness_options())?;
+    let bodies = match opts.body {
+        BodyModel::Sainsot => None,
+        BodyModel::Elastic | BodyModel::Coupled => Some(Bodies::new(&m, drive, opts)?),
+    };
+    let coupled_bodies = if opts.body == BodyModel::Coupled { bodies.as_ref() } else { None };
     let n = opts.n_angles;
     let pitch = 2.0 * PI / drive.pinion_teeth as f64;
     let k_lo = -(n as i64);
@@ -697,7 +895,7 @@ pub fn coupled_contact(drive: &Drive, modification: &Modification, origin: Phase
     let slices: Vec<Option<PairSlices>> = run_in_pool(opts.threads, || {
         (0..ks.len())
             .into_par_iter()
-            .map(|a| if is_engaged(a) { pair_slices(&m, drive, vals[a].clone(), opts.zone_mm, opts.coupling) } else { Ok(None) })
+            .map(|a| if is_engaged(a) { pair_slices(&m, drive, vals[a].clone(), opts.zone_mm, opts.coupling, bodies.as_ref()) } else { Ok(None) })
             .collect::<Result<Vec<_>>>()
     })??;
     let engaged = |k: i64| -> Option<&PairSlices> { slices[idx_of(k)].as_ref() };
@@ -715,8 +913,9 @@ pub fn coupled_contact(drive: &Drive, modification: &Modification, origin: Phase
                         }
                     }
                 }
-                let blocks: Vec<(&PairSlices, Vec<f64>)> = teeth.iter().map(|(_, _, ps)| (*ps, ps.rows.iter().map(|&i| ps.valleys[i].separation_mm - g_env[p]).collect())).collect();
-                let (loads, delta) = solve_with_contact(&blocks, load_n, &m, opts.weber_passes)?;
+                let blocks: Vec<(i64, &PairSlices, Vec<f64>)> =
+                    teeth.iter().map(|(j, _, ps)| (*j, *ps, ps.rows.iter().map(|&i| ps.valleys[i].separation_mm - g_env[p]).collect())).collect();
+                let (loads, delta) = solve_with_contact(&blocks, load_n, &m, opts.weber_passes, coupled_bodies)?;
                 let mut at = 0;
                 let mut rows = Vec::new();
                 let mut loaded = 0;
@@ -752,7 +951,7 @@ pub fn coupled_contact(drive: &Drive, modification: &Modification, origin: Phase
                 let g: Vec<f64> = ps.rows.iter().map(|&i| ps.valleys[i].separation_mm).collect();
                 let gmin = g.iter().cloned().fold(f64::INFINITY, f64::min);
                 let g: Vec<f64> = g.iter().map(|x| x - gmin).collect();
-                let (loads, delta) = solve_with_contact(&[(ps, g)], load_n, &m, opts.weber_passes)?;
+                let (loads, delta) = solve_with_contact(&[(0, ps, g)], load_n, &m, opts.weber_passes, None)?;
                 Ok(SinglePairRow {
                     t_pitch: k as f64 / n as f64,
                     k_n_per_m: load_n / delta * 1e3,

@@ -8,6 +8,7 @@
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod body;
 pub mod coupled;
 pub mod hertz;
 pub mod iso6336;
