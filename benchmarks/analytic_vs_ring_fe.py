@@ -111,6 +111,8 @@ class Line:
         """Per slice, mm/N of the slice's own load."""
         if term == "contact":
             return np.array([getattr(t, f"{member}_contact") for t in self.terms])
+        if term == "body":
+            return np.array([getattr(t, f"{member}_body_foundation") for t in self.terms])
         return np.array([getattr(getattr(t, member), term) for t in self.terms])
 
     def analytic_total(self, member: str) -> np.ndarray:
@@ -164,6 +166,11 @@ def table_terms(L: Line, rows: list[tuple[str, int]]) -> None:
         implied = [fe_tot[j] - (an_tot[j] - an_rows["foundation"][j]) for j in range(2)]
         print(row("FE implied foundation", implied))
         print(row("analytic / FE (total)", [a / b for a, b in zip(an_tot, fe_tot)]))
+        body = [L.analytic(m, "body")[i] * p_i * um for m in MEMBERS]
+        print(row("analytic foundation (elastic body)", body))
+        body_tot = [an_tot[j] - an_rows["foundation"][j] + body[j] for j in range(2)]
+        print(row("analytic total (elastic body)", body_tot))
+        print(row("analytic (elastic body) / FE", [a / b for a, b in zip(body_tot, fe_tot)]))
     print("\n  whole line, work-conjugate mean deflection, um: analytic (uniform slices) / FE")
     for m in MEMBERS:
         a = float(np.sum(L.analytic_total(m) * L.seg * L.q * L.seg * L.q)) / L.load * um

@@ -596,7 +596,11 @@ class SliceTerms:
     of each body to its tooth centre line at the line load given; and the contact inputs:
     ``half_width_mm`` (Hertz half-width), ``line_length_mm`` (the slice's contact line in the
     normal plane), ``relative_radius_mm`` (normal relative radius of curvature),
-    ``pinion_depth_mm``, ``face_gear_depth_mm`` (Weber's depths of the centre lines along the load).
+    ``pinion_depth_mm``, ``face_gear_depth_mm`` (Weber's depths of the centre lines along the load);
+    ``pinion_body_foundation``, ``face_gear_body_foundation``: the foundation terms of the elastic
+    bodies that `analytic_contact` stands its teeth on instead of Sainsot's (`facegear_rs.stiffness.body`:
+    the pinion's ring on a bore of r_f / h_fi, the face gear's rim layer one tooth depth thick on
+    its back plane), mm/N.
     """
 
     pinion: SliceCompliance
@@ -608,6 +612,8 @@ class SliceTerms:
     relative_radius_mm: float
     pinion_depth_mm: float
     face_gear_depth_mm: float
+    pinion_body_foundation: float
+    face_gear_body_foundation: float
 
     @property
     def pinion_total(self) -> float:
@@ -667,6 +673,7 @@ def slice_terms(
         face_gear_contact=r["face_gear_contact"], half_width_mm=r["half_width_mm"],
         line_length_mm=r["line_length_mm"], relative_radius_mm=r["relative_radius_mm"],
         pinion_depth_mm=r["pinion_depth_mm"], face_gear_depth_mm=r["face_gear_depth_mm"],
+        pinion_body_foundation=r["pinion_body_foundation"], face_gear_body_foundation=r["face_gear_body_foundation"],
     )
 
 

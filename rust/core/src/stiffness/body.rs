@@ -72,7 +72,7 @@
 // Index loops over the band and the 3 x 3 blocks read as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
-use super::tooth::Material;
+use super::tooth::{Material, SliceLoad};
 use crate::error::{check_positive, Error, Result};
 use std::f64::consts::PI;
 
@@ -486,6 +486,32 @@ impl Body {
                 a
             })
             .collect())
+    }
+}
+
+/// The unit root load of a slice load: (F_x, F_y, M) per unit load in the
+/// tooth's frame (x out of the root, y along the push: the bending component
+/// F cos(a), the compression F sin(a) towards the root, the moment
+/// F cos(a) u_f about the root centre, u_f = height - offset tan(a) where
+/// the load line crosses the centre line, as in Sainsot et al.).
+pub fn root_load(load: SliceLoad) -> [f64; 3] {
+    let (sa, ca) = load.angle.sin_cos();
+    let uf = load.height_mm - load.offset_mm * load.angle.tan();
+    [-sa, ca, uf * ca]
+}
+
+/// a^T G b.
+pub fn quad(a: &[f64; 3], g: &[[f64; 3]; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|i| (0..3).map(|j| a[i] * g[i][j] * b[j]).sum::<f64>()).sum()
+}
+
+impl Body {
+    /// Fillet-foundation compliance of a tooth on this body (per unit
+    /// width, along the load, mm^2/N): root_load^T G(0) root_load, the
+    /// quantity Sainsot et al. fitted for a ring.
+    pub fn foundation_compliance(&self, radius_mm: f64, root_width_mm: f64, load: SliceLoad) -> Result<f64> {
+        let u = root_load(load);
+        Ok(quad(&u, &self.root_compliance(radius_mm, root_width_mm, 0)?, &u))
     }
 }
 

@@ -87,7 +87,7 @@
 //!
 //! Units: mm, N, MPa inside; k in N/m in the outputs.
 
-use super::body::Body;
+use super::body::{quad, root_load, Body};
 use super::hertz::weber_line_compliance;
 use super::mesh::{Model, StiffnessOptions};
 use super::tooth::{beam_compliance, foundation_compliance, Material, SliceLoad, ToothSection};
@@ -494,21 +494,6 @@ impl Bodies {
         }
         Ok(g)
     }
-}
-
-/// The body's unit load of a slice load: (F_x, F_y, M) per unit normal load
-/// in the tooth's frame (x out of the root, y along the push: the bending
-/// component F cos(a), the compression F sin(a) towards the root, the moment
-/// F cos(a) u_f about the root centre, u_f where the load line crosses the
-/// centre line).
-fn root_load(load: SliceLoad) -> [f64; 3] {
-    let (sa, ca) = load.angle.sin_cos();
-    let uf = load.height_mm - load.offset_mm * load.angle.tan();
-    [-sa, ca, uf * ca]
-}
-
-fn quad(a: &[f64; 3], g: &[[f64; 3]; 3], b: &[f64; 3]) -> f64 {
-    (0..3).map(|i| (0..3).map(|j| a[i] * g[i][j] * b[j]).sum::<f64>()).sum()
 }
 
 /// Distance of a face-gear point (S2) from the shaper axis in the meshing
