@@ -23,17 +23,27 @@ Load on tooth 0 only, the resultant (F_x, F_y, M) on the body in the beam theory
 distribution (Sainsot et al. 2004): normal traction sigma_n = F_x / S_f - 12 M s / S_f^3
 along x-hat, tangential traction tau = F_y / S_f along y-hat, applied by boundary
 integration (``FacetBasis`` on the segment's facets, whose ends are mesh nodes).
+On the ring the linear pressure along the curved segment has a tangential resultant
+-M / b (its normals turn by s / b). ``moment_load="resultant"`` (default) adds the uniform
+shear M / (b S_f) that cancels it, so that the load's resultant is (F_x, F_y, M) as
+stated; ``moment_load="pressure"`` applies the pressure alone (then the moment load also
+pushes tangentially by -M / b). On the layer the two are the same.
 
 Response of tooth m (boundary integrals over its segment): w = mean normal displacement,
 u = mean tangential displacement, alpha = (12 / S_f^3) int s u_n ds (least-squares
 slope of u_n along s), omega = -alpha + u / b (ring) or -alpha (layer). ``G(m)`` maps
 (F_x, F_y, M) on tooth 0 to (w, u, omega) of tooth m.
 
-Work conjugacy: the load vectors are the work of the traction distribution, which is
-F_x w + F_y u - M alpha for any displacement field. So the FE matrix with the third
-response -alpha (``conjugate=True``) is exactly reciprocal, H(m)^T = H(-m); on the ring
-G = A H with A = [[1, 0, 0], [0, 1, 0], [0, 1 / b, 1]] (the linear pressure on the arc
-has the tangential resultant -M / b).
+Work conjugacy: the work of the load on any displacement field is F_x w + F_y u + M omega
+with ``moment_load="resultant"`` and F_x w + F_y u - M alpha with ``"pressure"``. So G is
+reciprocal, G(m)^T = G(-m), with "resultant"; with "pressure" the matrix H whose third
+response is -alpha (``conjugate=True``) is, and G(m) differs from G(m)^T-reciprocity on the
+ring by the curvature term (G(0)[2,1] - G(0)[1,2] = G(0)[1,1] / b).
+
+Mesh: structured biquadratic quadrilaterals, ``n_seg`` elements along each evaluated
+segment (the teeth -max|m|..max|m|) and along the gaps between them at the same size, the
+spacing growing geometrically (ratio 1.15) away from them and with depth, capped;
+``refine`` halves every element that many times (4x the dofs each).
 """
 
 from __future__ import annotations
@@ -263,17 +273,22 @@ class BodyModel:
         fb = FacetBasis(self.mesh, self.basis.elem, facets=facets, intorder=8)
         return fb
 
-    def load_vectors(self, m: int = 0) -> np.ndarray:
-        """Full-dof load vectors of unit F_x, F_y, M on tooth m (the traction distribution of the brief)."""
+    def load_vectors(self, m: int = 0, moment_load: str = "resultant") -> np.ndarray:
+        """Full-dof load vectors of unit F_x, F_y, M on tooth m (``moment_load``: see ``fe_root_compliance``)."""
+        if moment_load not in ("pressure", "resultant"):
+            raise ValueError(f"moment_load = {moment_load!r} must be 'pressure' or 'resultant'")
         s_f = self.g.root_width_mm
         fb = self._segment_basis(m)
+        # the shear per unit M that cancels the linear pressure's tangential resultant -M / b on the arc
+        shear_per_moment = 1.0 / (self.g.outer_radius_mm * s_f) if (
+            self.g.kind == "ring" and moment_load == "resultant") else 0.0
 
         def form(fx: float, fy: float, mz: float):
             @LinearForm
             def f(v, w):
                 s, nrm, tan = self._frame(w.x, m)
                 sig = fx / s_f - 12.0 * mz * s / s_f**3
-                tau = fy / s_f
+                tau = fy / s_f + mz * shear_per_moment
                 return (sig * nrm[0] + tau * tan[0]) * v[0] + (sig * nrm[1] + tau * tan[1]) * v[1]
 
             return asm(f, fb)
@@ -311,8 +326,8 @@ class BodyModel:
         red = self._lu.solve(np.ascontiguousarray(self.P.T @ loads.T))
         return np.asarray(self.P @ red).T
 
-    def compliance(self, offsets: Sequence[int], conjugate: bool = False) -> np.ndarray:
-        u = self.solve(self.load_vectors(0))  # (3, ndofs): columns of G
+    def compliance(self, offsets: Sequence[int], conjugate: bool = False, moment_load: str = "resultant") -> np.ndarray:
+        u = self.solve(self.load_vectors(0, moment_load))  # (3, ndofs): columns of G
         out = np.empty((len(offsets), 3, 3))
         for k, m in enumerate(offsets):
             out[k] = self.response_functionals(int(m), conjugate) @ u.T
@@ -395,11 +410,14 @@ def fe_root_compliance(
     ends: str = "fixed",
     end_depths: float = 10.0,
     conjugate: bool = False,
+    moment_load: str = "resultant",
 ) -> np.ndarray:
     """G(m) for m in ``offsets``, shape (len(offsets), 3, 3): (F_x, F_y, M) on tooth 0 ->
-    (w, u, omega) of tooth m, per unit width (mm^2/N, mm/N, 1/N). See the module doc."""
+    (w, u, omega) of tooth m, per unit width (mm^2/N, mm/N, 1/N). ``conjugate``: the third
+    response is -alpha instead of omega. ``moment_load``: "resultant" or "pressure" (module doc).
+    ``ends``, ``end_depths``: the layer strip's ends (module doc)."""
     offs = [int(m) for m in offsets]
     m_max = max(abs(m) for m in offs) if offs else 0
     model = body_model(kind, outer_radius_mm, depth_mm, n_teeth, root_width_mm, youngs_modulus_MPa, poissons_ratio,
                        m_max, n_seg, refine, ends, end_depths)
-    return model.compliance(offs, conjugate)
+    return model.compliance(offs, conjugate, moment_load)

@@ -27,7 +27,7 @@ RING = {"kind": "ring", "outer_radius_mm": B_RING, "depth_mm": 0.5 * B_RING, "n_
 LAYER = {"kind": "layer", "outer_radius_mm": 555.0, "depth_mm": 14.3, "n_teeth": 160, "root_width_mm": 10.0}
 CASES = {"ring": RING, "layer": LAYER}
 
-# Measured (see the report of branch bodyfe): one refinement (every element halved, 4x the dofs) changes the
+# Measured (branch bodyfe): one refinement (every element halved, 4x the dofs) changes the
 # non-zero G(0) entries by < 7e-4 relative and the G(+-1), G(+-2) entries by < 1.1e-4 of max |G(0)|.
 CONVERGENCE_G0 = 0.005
 CONVERGENCE_COUPLING = 0.002
@@ -67,32 +67,38 @@ def test_fe_converges_under_refinement(fe_g, name):
 
 
 @pytest.mark.parametrize("name", list(CASES))
-def test_fe_reciprocity(name):
-    """Maxwell-Betti with the work-conjugate pairs (F_x, w), (F_y, u), (M, -alpha): H(m)^T = H(-m)."""
-    h = fe_root_compliance(*_args(CASES[name]), OFFSETS, conjugate=True)
+def test_fe_reciprocity(fe_g, name):
+    """Maxwell-Betti: with the moment load of resultant (0, 0, M) the pairs (F_x, w), (F_y, u), (M, omega) are
+    work-conjugate, so G(m)^T = G(-m)."""
+    g = fe_g[(name, 0)]
+    scale = np.abs(_at(g, 0)).max()
+    for m in (0, 1, 2):
+        err = np.abs(_at(g, m).T - _at(g, -m)).max()
+        assert err <= 0.01 * scale, f"{name} m={m}: |G(m)^T - G(-m)| = {err / scale:.2e} of max |G(0)|"
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_fe_reciprocity_of_the_pressure_moment(name):
+    """With the linear pressure alone for M the work-conjugate of M is -alpha: H(m)^T = H(-m)."""
+    h = fe_root_compliance(*_args(CASES[name]), OFFSETS, conjugate=True, moment_load="pressure")
     scale = np.abs(_at(h, 0)).max()
     for m in (0, 1, 2):
         err = np.abs(_at(h, m).T - _at(h, -m)).max()
         assert err <= 0.01 * scale, f"{name} m={m}: |H(m)^T - H(-m)| = {err / scale:.2e} of max |H(0)|"
 
 
-def test_fe_layer_reciprocity_with_omega(fe_g):
-    """On the flat layer omega = -alpha, so G itself is reciprocal."""
-    g = fe_g[("layer", 0)]
-    scale = np.abs(_at(g, 0)).max()
-    for m in (0, 1, 2):
-        assert np.abs(_at(g, m).T - _at(g, -m)).max() <= 0.01 * scale
-
-
-def test_fe_ring_omega_breaks_plain_reciprocity_by_the_curvature_term(fe_g):
+def test_fe_ring_pressure_moment_pushes_tangentially():
     """On the ring the linear pressure -12 M s / S_f^3 along the curved segment has the tangential resultant
-    -M / b, so (M, omega) with omega = -alpha + u / b is not a conjugate pair: G(0)[2,1] - G(0)[1,2] = G(0)[1,1] / b
-    (not 0). A fact the comparison with the core has to respect."""
-    g0 = _at(fe_g[("ring", 0)], 0)
+    -M / b: with it alone, (M, omega) is not a conjugate pair and G(0)[2,1] - G(0)[1,2] = G(0)[1,1] / b (not 0),
+    a large effect here (S_f / b = 0.15); adding the shear M / (b S_f) changes the moment column by exactly the
+    F_y column / b."""
+    g_p = _at(fe_root_compliance(*_args(RING), OFFSETS, moment_load="pressure"), 0)
+    g_r = _at(fe_root_compliance(*_args(RING), OFFSETS), 0)
     b = RING["outer_radius_mm"]
-    gap = g0[2, 1] - g0[1, 2]
-    assert gap == pytest.approx(g0[1, 1] / b, rel=0.01)
-    assert abs(gap) > 0.3 * abs(g0[2, 1])  # a large effect here (S_f / b = 0.15), not a rounding
+    gap = g_p[2, 1] - g_p[1, 2]
+    assert gap == pytest.approx(g_p[1, 1] / b, rel=0.01)
+    assert abs(gap) > 0.3 * abs(g_p[2, 1])
+    np.testing.assert_allclose(g_r[:, 2], g_p[:, 2] + g_p[:, 1] / b, rtol=1e-9, atol=1e-12 * np.abs(g_r).max())
 
 
 @pytest.mark.parametrize("name", list(CASES))
@@ -172,10 +178,12 @@ def _side_by_side(fe: np.ndarray, core: np.ndarray) -> str:
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_core_root_compliance_matches_fe(fe_g, name):
-    """The semi-analytic body against the FE body. Tolerances: the FE is converged to < 1e-3 of the self
-    terms and < 2e-4 of max |G(0)| for the couplings (test_fe_converges_under_refinement), so the margins below
-    are the core's: the dominant self-term entries within 2 %, every entry of every G(m) within 2 % of max |G(0)|
-    (5 % would let a zero G(+-2) of the layer pass), and the dominant coupling G(m)[1,1] within 5 % of itself."""
+    """The semi-analytic body against the FE body (once refined), the moment load of resultant (0, 0, M) in both.
+    The FE's own error (its change under a further refinement) is < 2e-4 of the self-term entries and < 3e-5 of
+    max |G(0)| for the couplings (measured; test_fe_converges_under_refinement bounds it), so the margins are the
+    core's: the dominant self-term entries within 1 %, every entry of every G(m) within 0.5 % of max |G(0)|
+    (tighter than the brief's 5 %, which would let a zero G(+-2) of the layer pass) and the dominant coupling
+    G(m)[1,1] within 2 % of itself."""
     from facegear_rs.stiffness.body import root_compliance
 
     case = CASES[name]
@@ -186,7 +194,7 @@ def test_core_root_compliance_matches_fe(fe_g, name):
     g0_fe, g0_core = _at(fe, 0), _at(core, 0)
     scale = np.abs(g0_fe).max()
     for i, j in ((0, 0), (1, 1), (1, 2), (2, 1), (2, 2)):
-        assert g0_core[i, j] == pytest.approx(g0_fe[i, j], rel=0.02), f"G(0)[{i},{j}]\n{msg}"
-    assert np.abs(core - fe).max() <= 0.02 * scale, msg
+        assert g0_core[i, j] == pytest.approx(g0_fe[i, j], rel=0.01), f"G(0)[{i},{j}]\n{msg}"
+    assert np.abs(core - fe).max() <= 0.005 * scale, msg
     for m in OFFSETS[1:]:
-        assert _at(core, m)[1, 1] == pytest.approx(_at(fe, m)[1, 1], rel=0.05), f"G({m})[1,1]\n{msg}"
+        assert _at(core, m)[1, 1] == pytest.approx(_at(fe, m)[1, 1], rel=0.02), f"G({m})[1,1]\n{msg}"
