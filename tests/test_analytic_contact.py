@@ -159,6 +159,8 @@ def test_excitation_uses_the_contact_model_by_default(drive) -> None:  # type: i
         (dict(n_height=2), "n_height"),
         (dict(misalignment="x"), "misalignment"),
         (dict(pinion_hfi=0.5), "pinion_hfi"),
+        (dict(body="rigid"), "body"),
+        (dict(face_gear_rim_mm=0.0), "face_gear_rim_mm"),
     ],
 )
 def test_bad_input_names_the_field(drive, kw, match) -> None:  # type: ignore[no-untyped-def]
@@ -169,37 +171,43 @@ def test_bad_input_names_the_field(drive, kw, match) -> None:  # type: ignore[no
         analytic_contact(drive, None, torque, **args)  # type: ignore[arg-type]
 
 
-def test_mean_km_within_20_percent_of_the_uncoupled_loaded_tca(drive) -> None:  # type: ignore[no-untyped-def]
-    """The analytic contact against the loaded TCA whose pairs do not share the FE tooth bodies
-    (``pair_coupling=False``: each tooth's own FE compliance, as the analytic slices model it):
-    the mean k_m of the three pinions within 20 % (measured 0.831 to 0.845 at 1600 N m with 40
-    angles, the ring FE model; within 4 % on the former three-tooth sector, whose too-soft
-    pinion and single local term happened to cancel). The loaded TE and the first-contact
-    stiffness are compared in benchmarks/analytic_vs_ltca.py."""
+def test_mean_km_within_10_percent_of_the_uncoupled_loaded_tca(drive) -> None:  # type: ignore[no-untyped-def]
+    """The analytic contact with each tooth alone on its elastic body (``body="elastic"``)
+    against the loaded TCA whose pairs do not share the FE tooth bodies (``pair_coupling=False``):
+    the mean k_m of the three pinions within 10 % (measured 0.948 to 0.957 at 1600 N m with 40
+    angles, the ring FE model; 0.83 to 0.85 on Sainsot's foundation). The loaded TE and the
+    first-contact stiffness are compared in benchmarks/analytic_vs_ltca.py."""
     pytest.importorskip("skfem")
     from facegear_rs.stiffness.ltca import loaded_tca
 
     for mod in (None, Modification.parabolic(), Modification.higher_order()):
-        a = analytic_contact(drive, mod, 1600.0, n_angles=20)
+        a = analytic_contact(drive, mod, 1600.0, n_angles=20, body="elastic")
         r = loaded_tca(drive, mod, 1600.0, n_angles=20, mesh_density=1, pair_coupling=False)
-        assert a.mean_k_N_per_m / r.mean_k_N_per_m == pytest.approx(1.0, abs=0.2), mod
+        assert a.mean_k_N_per_m / r.mean_k_N_per_m == pytest.approx(1.0, abs=0.1), mod
 
 
-def test_mean_km_within_20_percent_of_the_coupled_loaded_tca(drive) -> None:  # type: ignore[no-untyped-def]
-    """Issue 11's target: the mean k_m within 20 % of the (default, coupled) loaded TCA for the
-    three pinions at 1600 N m (measured with 40 angles: 0.886, 0.864, 0.873; at 400 and
-    3200 N m 0.864 to 0.917, benchmarks/analytic_vs_ltca.py). Two independent models: slices
-    coupled along the face with Weber/Hertz contact and Sainsot's foundation against FE rings
-    with a half-space near field."""
+def test_within_the_issue_bounds_of_the_coupled_loaded_tca_at_1600_Nm(drive) -> None:  # type: ignore[no-untyped-def]
+    """Issue 11's targets at the paper's torque, for the three pinions: mean k_m and loaded TE
+    peak to peak within 20 % of the (default, coupled) loaded TCA, the single-pair stiffness at
+    first contact within 20 % of the FE's (measured with 40 angles, benchmarks/analytic_vs_ltca.py:
+    mean k_m 0.958, 0.956, 0.955; loaded TE 1.15, 0.93, 0.87; first contact 0.951, 0.952, 0.942).
+    Two independent models: slices coupled along the face on plane elastic bodies with Weber's
+    line contact against FE rings with a half-space near field. (At 3200 N m the modified
+    pinions' loaded TE is not within 20 %: the analytic_contact docstring.)"""
     pytest.importorskip("skfem")
-    from facegear_rs.stiffness.ltca import loaded_tca
+    from facegear_rs.stiffness.ltca import ARCSEC, loaded_tca, pair_stiffness
 
-    ratios = []
+    to_um = ARCSEC * drive.face_gear_teeth / drive.pinion_teeth * drive.moment_arm_mm(drive.pinion_pitch_radius_mm) * 1e3
+    out = []
     for mod in (None, Modification.parabolic(), Modification.higher_order()):
         a = analytic_contact(drive, mod, 1600.0, n_angles=20)
         r = loaded_tca(drive, mod, 1600.0, n_angles=20, mesh_density=1)
-        ratios.append(a.mean_k_N_per_m / r.mean_k_N_per_m)
-    assert all(abs(x - 1.0) <= 0.2 for x in ratios), ratios
+        ps = pair_stiffness(drive, mod, 1600.0, n_angles=20, mesh_density=1)
+        t0, k_fe = float(ps["t_pitch"][0]), float(ps["k_N_per_m"][0])
+        k_an = float(np.interp(t0, a.pair_stiffness["t_pitch"].to_numpy(), a.pair_stiffness["k_N_per_m"].to_numpy()))
+        out.append((a.mean_k_N_per_m / r.mean_k_N_per_m, a.te_loaded_pp_um / (r.te_loaded_pp_arcsec * to_um),
+                    k_an / k_fe))
+    assert all(abs(x - 1.0) <= 0.2 for row in out for x in row), out
 
 
 def test_the_contact_pairs_reproduce_the_load_sharing_quasi_statically(drive) -> None:  # type: ignore[no-untyped-def]

@@ -846,28 +846,39 @@ def analytic_contact(
     candidate point per line (the valley of the field), the points of a pair within
     ``zone_mm`` (mm) of its smallest gap, the pairs within ``zone_mm`` of the touching
     one. Each point is a slice of the thin-slice model (`mesh_stiffness`'s tooth
-    compliances: potential-energy bending, shear, compression and Sainsot's foundation,
-    Weber's line contact at the point's load); with ``coupling`` the slices of a tooth
-    are coupled along the face by the plate's twisting and bending (Kantorovich-Vlasov
-    reduction of the cantilever plate with the slice's own deflection shape), without
-    it they deform independently. Per phase the pairs share the load through the contact
-    problem with their gaps (load sum F_n, no load where a gap stays open). Phase 0 and
-    t = 0 are those of the loaded TCA: the first contact of the analytic contact path,
-    the pinion angle from the middle of the unloaded TCA's contact.
+    compliances: potential-energy bending, shear and compression, Weber's line contact at the
+    point's load) standing on its member's body; with ``coupling`` the slices of a tooth are
+    coupled along the face by the plate's twisting and bending (Kantorovich-Vlasov reduction
+    of the cantilever plate with the slice's own deflection shape), without it they deform
+    independently. Per phase the pairs share the load through the contact problem with their
+    gaps (load sum F_n, no load where a gap stays open). Phase 0 and t = 0 are those of the
+    loaded TCA: the first contact of the analytic contact path, the pinion angle from the
+    middle of the unloaded TCA's contact.
+
+    ``body`` (`BODY_MODELS`): how a tooth's root load deforms its member's body. "coupled"
+    (default) and "elastic": the plane elastic bodies of `facegear_rs.stiffness.body` under
+    beam-theory root stresses (as Sainsot et al. 2004 load theirs), the pinion's annulus on a
+    fixed bore of r_f / ``pinion_hfi`` and the face gear's rim, a layer ``face_gear_rim_mm``
+    thick (default the tooth depth) on its rigid back plane: the bodies of the loaded TCA's FE
+    models. "coupled" also couples the pairs engaged together through them (a load on one
+    tooth moves its neighbours' roots; on the paper's pinion mostly the wind-up of the rim on
+    its bore), "elastic" leaves each tooth alone. "sainsot": Sainsot's fitted foundation for
+    ``pinion_hfi`` and ``face_gear_hfi`` (the face gear then on a ring R / h_fi deep at its
+    radius R), each tooth alone: the body of `mesh_stiffness`.
     ``plane_strain``, ``pinion_hfi``, ``face_gear_hfi``: see `mesh_stiffness`;
     ``flank``: the loaded pinion flank; ``threads``: see the package doc (results do
     not depend on it).
 
-    Limits against the loaded TCA (same unloaded TE, engaged pairs and gaps; only the
-    compliance differs): the teeth of a member are not coupled through its body (a load on
-    one tooth does not move its neighbours), and the face gear stands on Sainsot's body for
-    ``face_gear_hfi`` at its radius R (R / 2 deep at h_fi = 2) where the LTCA's FE face gear
-    has a rim one tooth deep on a rigid plane. Both change the shape of k_m(t), not only its
-    mean: on the paper's pair the analytic approach is 1.15-1.25 times the LTCA's where one
-    pair carries the load and 1.06-1.15 where two do, and a modified pinion's loaded TE peak
-    to peak (its unloaded TE less the approach's swing) differs by 0.58-2.69 times; with the
-    LTCA's face gear on the deep body and its pairs uncoupled the two agree within
-    0.95-1.22 (benchmarks/analytic_vs_ltca.py --decompose).
+    Against the loaded TCA on the paper's three pinions at 400, 1600 and 3200 N m (same
+    unloaded TE, engaged pairs and gaps: only the compliance differs;
+    benchmarks/analytic_vs_ltca.py, 40 angles, FE density 1): mean k_m 0.95-0.98 of the
+    LTCA's, single-pair stiffness at first contact 0.93-0.98 of the FE's, the approach 1.03-1.08
+    times the LTCA's (growing with the torque: a load-independent excess of about 0.08 um/kN
+    on a compliance that falls with the load as the contact lines close); loaded TE peak to
+    peak 0.87-1.15 of the LTCA's at 400 and 1600 N m, 1.12-1.43 at 3200 N m, where a modified
+    pinion's loaded TE (its 10-14 um unloaded TE less an approach that swings about as much)
+    is 5 um peak to peak and a few per cent of the approach move it by tens of per cent. With
+    "sainsot" the approach is 1.15-1.25 times the LTCA's.
     """
     drive = check_drive(drive)
     flank = check_flank(flank)

@@ -27,9 +27,32 @@
 //! pinion's involute section and the face gear's local rack section at the
 //! point's radius, loaded at the point's own pinion radius and height on the
 //! face gear, with bending, shear and compression by the potential-energy
-//! method (Yang & Sun 1985, Tian 2004, Chaari et al. 2009) and Sainsot's
-//! fillet foundation (Sainsot, Velex & Duverger 2004), turned into the
-//! normal direction by cos^2(beta_b).
+//! method (Yang & Sun 1985, Tian 2004, Chaari et al. 2009) on the body of
+//! its member (below), turned into the normal direction by cos^2(beta_b).
+//!
+//! # Bodies
+//!
+//! A tooth passes its load to its member's body through the root stresses of
+//! beam theory, as in Sainsot, Velex & Duverger (2004); the body is the plane
+//! elastic body of the member (`body::Body`, solved exactly per Fourier
+//! harmonic): the pinion's annulus on its fixed bore (radius r_f / h_fi, the
+//! loaded TCA's FE pinion), the face gear's rim, a layer `face_gear_rim_mm`
+//! thick (default the tooth depth, the loaded TCA's FE rim) on its rigid back
+//! plane, at each slice's radius. Its self term G(0) is the tooth's
+//! foundation compliance (`BodyModel::Elastic`); with `BodyModel::Coupled`
+//! (default) the terms G(m) between teeth couple the pairs engaged together:
+//! the root forces of one pair's slices (each tooth's chain spreads a point
+//! load along the face; the force through slice s under a unit load at row r
+//! is k_s (K^-1)_{s r}) move the roots of the other pair's tooth on the same
+//! radial line by G(m) (plane, per unit width: no spreading of the body
+//! along the face), which its rows feel through their own spread. The tooth
+//! of pair j + 1 sits one pitch against the push from pair j's on the pinion
+//! (the driver's load opposes its turning, and the later pair's tooth is
+//! ahead in it) and one pitch along the push on the face gear. On the paper's
+//! pair the wind-up of the pinion's rim on its bore (G(m)'s tangential term)
+//! dominates these; reversing the two offsets moves the mean k_m by under
+//! 0.5 %. `BodyModel::Sainsot`: the fitted foundation of Sainsot et al. for
+//! h_fi, each tooth alone (the body of mesh_stiffness).
 //!
 //! The slices of one tooth are not independent: a tooth is a cantilever
 //! plate along the face. Its deflection is taken as w(x, z) = W(z) phi(x)
@@ -78,9 +101,10 @@
 //! At each phase s the points of the engaged pairs form the contact problem
 //! w = C p + g - delta >= 0, p >= 0, p . w = 0, sum p = F (the KKT system of
 //! the convex programme min 1/2 p.C p + g.p, p >= 0, sum p = F; primal active
-//! set, Nocedal & Wright, Numerical Optimization, 2nd ed., Alg. 16.3), C block
-//! diagonal over the pairs (no coupling between teeth through the rim): a
-//! pair whose gaps exceed the approach carries nothing. delta is the rigid
+//! set, Nocedal & Wright, Numerical Optimization, 2nd ed., Alg. 16.3), C the
+//! pairs' blocks and, with the coupled bodies, the terms between them: a
+//! pair whose gaps stay open under the approach (and its neighbours' push
+//! through the body) carries nothing. delta is the rigid
 //! normal approach from the first touch: k_m(s) = F / delta(s) and the loaded
 //! transmission error, as a normal displacement, is the unloaded separation
 //! of the touching pair plus delta.
