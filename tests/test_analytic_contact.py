@@ -197,7 +197,8 @@ def test_within_the_issue_bounds_of_the_coupled_loaded_tca_at_1600_Nm(drive) -> 
     pytest.importorskip("skfem")
     from facegear_rs.stiffness.ltca import ARCSEC, loaded_tca, pair_stiffness
 
-    to_um = ARCSEC * drive.face_gear_teeth / drive.pinion_teeth * drive.moment_arm_mm(drive.pinion_pitch_radius_mm) * 1e3
+    arm = drive.moment_arm_mm(drive.pinion_pitch_radius_mm)
+    to_um = ARCSEC * drive.face_gear_teeth / drive.pinion_teeth * arm * 1e3
     out = []
     for mod in (None, Modification.parabolic(), Modification.higher_order()):
         a = analytic_contact(drive, mod, 1600.0, n_angles=20)
