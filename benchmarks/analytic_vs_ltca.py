@@ -8,13 +8,16 @@ secant k_m, k_m peak to peak over its mean, the loaded TE peak to peak (um along
 action) and the single-pair stiffness at first contact (the first engagement position of
 `pair_stiffness`, at which the analytic pair's table is interpolated), with the ratios analytic
 / LTCA; then the same figures of the LTCA without the coupling between pairs through the
-teeth's bodies (``pair_coupling=False``: each pair deforms alone, as in the analytic model),
-which isolates how much of the difference comes from that coupling; then, phase by phase, what
+teeth's bodies (``pair_coupling=False``: each pair deforms alone),
+against the analytic with each tooth alone too (``body="elastic"`` when the analytic's body is
+the default "coupled"), which isolates the coupling's share; then, phase by phase, what
 the loaded TE is made of (both routes share the unloaded TE, the engaged pairs and their gaps,
 tests/test_analytic_contact.py): the unloaded TE's peak to peak, the approach's peak to peak
 of each route, and the analytic approach over the LTCA's averaged over the phases where the
 LTCA loads one pair and where it loads two or more (a ratio that differs between them changes
-the shape of k_m(t), not only its mean); with --decompose, the loaded TE peak to peak of the
+the shape of k_m(t), not only its mean); ``--body`` picks the analytic's bodies
+(`analytic_contact`'s ``body``: coupled, elastic or sainsot); with --decompose (meant for
+``--body sainsot``, whose face gear stands on a deep ring), the loaded TE peak to peak of the
 LTCA with its face gear on the body that the analytic's Sainsot foundation stands for (h_fi = 2
 at R: a rim R_m / 2 deep below the roots, instead of the FE's one tooth depth on a rigid plane),
 with and without the coupling between pairs, which splits the loaded-TE difference into the
@@ -23,7 +26,7 @@ then the analytic timing.
 The target of the issue is a ratio within 0.8-1.2.
 
 Usage: python benchmarks/analytic_vs_ltca.py [--torques 400 1600 3200] [--densities 2 3]
-       [--angles 40] [--uncoupled] [--decompose]
+       [--angles 40] [--uncoupled] [--body coupled|elastic|sainsot] [--decompose]
 (build with `maturin develop --release` first; a cold FE build per density takes tens of
 seconds to minutes).
 """
@@ -82,9 +85,10 @@ def decompose(d: fg.FaceGearDrive, args: argparse.Namespace, to_um: float) -> No
 
 
 def uncoupled_rows(d: fg.FaceGearDrive, args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    body = "elastic" if args.body == "coupled" else args.body  # each tooth alone on both sides
     for torque in args.torques:
         for name, mod in PINIONS.items():
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=body)
             for dens in args.densities:
                 r = loaded_tca(d, mod, torque, n_angles=args.angles, mesh_density=dens, pair_coupling=False)
                 yield torque, name, dens, a, r
@@ -140,7 +144,8 @@ def main() -> None:
     for name, torque, dens, te0, ap_a, ap_l, r1, r2 in shape_rows:
         print(f"{name:>12} {torque:>6.0f} {dens:>4} | {te0:>6.2f} | {ap_a:>14.2f} {ap_l:>6.2f} | "
               f"{r1:>12.3f} {r2:>8.3f}")
-    print("\nwithout coupling between pairs in the LTCA (pair_coupling=False), ratio = analytic / LTCA:")
+    print("\nwithout coupling between pairs in the LTCA (pair_coupling=False) and in the analytic (its body "
+          f"{'elastic' if args.body == 'coupled' else args.body}), ratio = analytic / LTCA:")
     print(f"{'pinion':>12} {'T N m':>6} {'dens':>4} | {'mean k_m ltca':>13} {'ratio':>6} | {'pp/mean ltca':>12} "
           f"{'ratio':>6} | {'LTE pp um ltca':>14} {'ratio':>6}")
     for torque, name, dens, a, r in uncoupled_rows(d, args):
