@@ -81,7 +81,7 @@ def test_zero_gaps_ltca_equals_superposition_of_pair_stiffnesses() -> None:
 @pytest.mark.xfail(strict=True, reason=(
     "the paper's analytic superposition (uncoupled slices, mesh_stiffness) against the loaded TCA on the ring FE "
     "model: LTCA 8.95e8 N/m, analytic 6.80e8 (LTCA / analytic - 1 = +32 %); the method that sees the "
-    "modification, analytic_contact, is within 14 % (tests/test_analytic_contact.py)"))
+    "modification, analytic_contact, on the elastic bodies, is within 5 % (tests/test_analytic_contact.py)"))
 def test_analytic_and_ltca_mean_mesh_stiffness_within_30_percent() -> None:
     """Two independent models of the paper's pair (slice-wise potential energy + Weber/Hertz vs
     FE + Boussinesq contact) agree on the mean mesh stiffness within 30 %. (Measured with 16
