@@ -17,11 +17,20 @@ and the contact) and loaded by a Hertzian pressure (the analytic's half-width at
 - (iii) the body alone (no tooth), loaded on the root segment by the beam-theory root stresses of
   the same load: f . u against the analytic's body foundation term.
 
-Members: A the pinion (spur version of the paper's drive: N1 = 25, m = 6.35 mm, alpha = 25 deg,
-h_a = 1 m, h_f = 1.25 m; flank radial below the base circle, sharp root corners, as the analytic),
-B the face gear's local rack at R = 553 mm, C (optional) the pinion tooth with a root fillet.
+To say which term is off, each member is also solved with its tooth clamped on a rigid body at the
+root (every element of the body fixed): "FE clamp" (i) against the beam terms, and "FE in situ" =
+full (i) - clamped (i), the body's part, against the body term; the two add up to the full (i).
 
-Run: python benchmarks/tooth_2d_fe.py [--levels 3] [--no-fillet]   (a few minutes on 1 core)
+Members: A the pinion (spur version of the paper's drive: N1 = 25, m = 6.35 mm, alpha = 25 deg,
+h_a = 1 m, h_f = 1.25 m; flank radial below the base circle, sharp root corners, as the analytic;
+one tooth on the ring, 3 teeth as a check), C the same pinion tooth with a root fillet of 0.38 m
+tangent to the root circle and the flank, B the face gear's local rack at R = 553 mm (spur drive)
+on its layer (5 pitches long, free ends), D a prismatic tooth as thick as the pinion's root,
+clamped: beam theory's own error at these proportions without the taper. Mesh levels scale all
+element sizes (2, 1, 1/2); the change of the last refinement is printed.
+
+Run: python benchmarks/tooth_2d_fe.py [--levels 3] [--no-three-teeth] [--no-fillet]
+(about 3 minutes on one core)
 """
 
 from __future__ import annotations
@@ -47,6 +56,7 @@ R_FACE = 553.0  # mm, face-gear section
 PINION_RADII = (76.0, 78.0, 80.0, 82.0, 84.0, 85.0)  # mm: low to high (pitch 79.375, tip 85.725)
 FACE_HEIGHTS = (3.0, 6.0, 8.0, 10.0, 12.0)  # mm above the face-gear root (tooth height 14.29)
 PINION_RADIUS_FOR_FACE = 82.0  # sets the Hertz half-width of the face-gear runs
+FILLET_M = 0.38  # root fillet radius of C, in modules
 
 
 def inv(a: float) -> float:
@@ -221,7 +231,7 @@ def beam_terms(x: np.ndarray, y: np.ndarray, xf: float, hf: float, a1: float,
 class PinionTooth:
     """The analytic's InvoluteTooth of the spur pinion (tooth.rs), centre line on theta = 0."""
 
-    def __init__(self, drive: fg.FaceGearDrive):
+    def __init__(self, drive: fg.FaceGearDrive, fillet_mm: float = 0.0):
         self.n = drive.pinion_teeth
         m = drive.module_mm
         self.alpha = math.radians(drive.pressure_angle_deg)
@@ -231,6 +241,35 @@ class PinionTooth:
         self.ra = self.rp + drive.addendum_coefficient * m
         self.psi_f = self.psi(self.rf)
         self.x_root = self.rf * math.cos(self.psi_f)
+        # the meshed tooth: the analytic's section, or with a root fillet (a circle of radius
+        # fillet_mm tangent to the root circle and to the flank); root_half: its half angle at r_f
+        self.fillet = fillet_mm
+        self.root_half, self.r_fillet_top = self.psi_f, self.rf
+        if fillet_mm > 0:
+            rc = self.rf + fillet_mm
+
+            def gap(th: float) -> tuple[float, float]:
+                r = np.linspace(self.rf, self.rf + 3 * fillet_mm, 3001)
+                ps = np.array([self.psi(v) for v in r])
+                d = np.hypot(rc * math.cos(th) - r * np.cos(ps), rc * math.sin(th) - r * np.sin(ps))
+                k = int(np.argmin(d))
+                return float(d[k]) - fillet_mm, float(r[k])
+
+            lo, hi = self.psi_f, self.psi_f + 2 * fillet_mm / self.rf
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if gap(mid)[0] < 0 else (lo, mid)
+            self.root_half, self.r_fillet_top = hi, gap(hi)[1]
+            if self.root_half >= math.pi / self.n:
+                raise ValueError(f"fillet_mm = {fillet_mm} does not fit the tooth space")
+
+    def mesh_psi(self, r: float) -> float:
+        """Half angle of the meshed tooth at radius r (the fillet's below its top)."""
+        if self.fillet <= 0 or r >= self.r_fillet_top:
+            return self.psi(r)
+        rc = self.rf + self.fillet
+        c = (r * r + rc * rc - self.fillet**2) / (2 * r * rc)
+        return self.root_half - math.acos(min(1.0, c))
 
     def psi(self, r: float) -> float:
         rr = max(r, self.rb)
@@ -275,10 +314,10 @@ def pinion_mesh(tooth: PinionTooth, level: float, n_teeth: int, contacts: list[f
     """Quad mesh of the ring (bore r_f / 2 to r_f) with 0, 1 or 3 teeth; level scales all sizes."""
     h0, g = 0.08 * level, 0.25
     ri, rf = 0.5 * tooth.rf, tooth.rf
-    y_half = rf * tooth.psi_f
+    y_half = rf * tooth.root_half
     eta_y = nodes_1d([-y_half, 0.0, y_half], size_field([(-y_half, h0), (y_half, h0)], g, 0.8 * level))
     eta = eta_y / y_half
-    half = tooth.psi_f if body_half is None else body_half
+    half = tooth.root_half if body_half is None else body_half
     pitch = 2 * math.pi / tooth.n
     centres = [0.0] if n_teeth == 1 else [0.0, pitch, -pitch]
     th, starts = theta_nodes(centres, half, eta, rf, g, 4.0 * level)
@@ -298,6 +337,9 @@ def pinion_mesh(tooth: PinionTooth, level: float, n_teeth: int, contacts: list[f
         if tooth.rb > rf:
             srcs.append((tooth.rb, 2 * h0))
             fixed.append(tooth.rb)
+        if tooth.r_fillet_top > rf:
+            srcs.append((tooth.r_fillet_top, h0))
+            fixed.append(tooth.r_fillet_top)
         for rc in contacts:
             b = analytic_half_width(rc)
             sin_a = math.sqrt(1 - (tooth.rb / rc) ** 2)
@@ -306,7 +348,7 @@ def pinion_mesh(tooth: PinionTooth, level: float, n_teeth: int, contacts: list[f
         r_t = nodes_1d(fixed, size_field(srcs, g, 0.8 * level))
         ne = len(eta)
         for k, c in enumerate(sorted(cc % (2 * math.pi) for cc in centres)):
-            psi = np.array([tooth.psi(r) for r in r_t[1:]])
+            psi = np.array([tooth.mesh_psi(r) for r in r_t[1:]])
             ang = c + np.outer(psi, eta)
             pts.append(np.vstack([(r_t[1:, None] * np.cos(ang)).ravel(), (r_t[1:, None] * np.sin(ang)).ravel()]))
             root_ids = (nr - 1) * nth + (starts[k] + np.arange(ne)) % nth
@@ -522,8 +564,8 @@ def fmt(v: float) -> str:
 
 def run_member(name: str, rows: list, fe_fn: Callable[[float, int], tuple[list[tuple[float, ...]], int]],
                levels: list[float], body: list[float], pick: Callable, arc_beam: list[float] | None,
-               three: bool) -> None:
-    """Convergence table and the term-by-term tables of one member."""
+               three: bool) -> list[tuple[float, ...]]:
+    """Convergence table and the term-by-term tables of one member; the finest FE results."""
     t0 = time.time()
     res: list[list[tuple[float, ...]]] = []
     print("  convergence (1e-6 mm^2/N; per load: full (i), full (ii), clamped (i)):")
@@ -573,12 +615,14 @@ def run_member(name: str, rows: list, fe_fn: Callable[[float, int], tuple[list[t
         ai = bd + sh + cp + bf
         print(f"    {key:5.1f} {fmt(ai)} {fmt(v[0])} {v[0] / ai:6.3f} | {fmt(wb)} {fmt(v[1] - v[0])}    "
               f"{(v[1] - v[0]) / wb:6.3f} | {fmt(ai + wb)} {fmt(v[1])} {v[1] / (ai + wb):6.3f}")
+    return fe
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", type=int, default=3, help="mesh levels (element sizes x 2, 1, 1/2, ...)")
     ap.add_argument("--no-three-teeth", action="store_true", help="skip the 3-tooth models")
+    ap.add_argument("--no-fillet", action="store_true", help="skip C, the pinion tooth with a root fillet")
     args = ap.parse_args()
     drive = spur_drive()
     levels = [2.0 ** (1 - k) for k in range(args.levels)]
@@ -605,8 +649,25 @@ def main() -> None:
               f"{ld[0]:.3f}, offset {ld[1]:.3f} mm, alpha1 {math.degrees(ld[2]):.3f} deg, centre-line point "
               f"{ld[0] - ld[1] * math.tan(ld[2]):.3f} mm, Hertz b {st.half_width_mm:.3f} mm")
     body = [body_fe("ring", levels[-1], [r[3]], 2 * ys[0], tooth)[0] for r in rows]
-    run_member("pinion", rows, lambda lv, n: pinion_fe(tooth, lv, n), levels, body,
-               lambda st: (st.pinion, st.pinion_body_foundation, st.pinion_contact), arc_beam, three)
+    sharp = run_member("pinion", rows, lambda lv, n: pinion_fe(tooth, lv, n), levels, body,
+                       lambda st: (st.pinion, st.pinion_body_foundation, st.pinion_contact), arc_beam, three)
+    if not args.no_fillet:
+        fil = PinionTooth(drive, FILLET_M * drive.module_mm)
+        print(f"\nC. pinion tooth with a root fillet of {fil.fillet:.3f} mm (0.38 m) tangent to the root circle and "
+              f"the flank: half angle at r_f {fil.root_half:.5f} rad (sharp {tooth.psi_f:.5f}, half pitch "
+              f"{math.pi / fil.n:.5f}), fillet top at r = {fil.r_fillet_top:.3f} mm; 1 tooth")
+        res = []
+        for lv in levels[-2:]:
+            r, nd = pinion_fe(fil, lv, 1)
+            res.append(r)
+            print(f"    level {lv:5.3f} {nd:7d} dofs full (i), (ii): "
+                  + " |".join(fmt(v[0]) + fmt(v[1]) for v in r))
+        print("    load  an (i) sharp FE (i) fillet FE (i)  fillet/sharp  fillet/an | sharp FE (ii) fillet FE (ii)"
+              "  fillet/sharp")
+        for (key, st, wz, _), a, b in zip(rows, sharp, res[-1]):
+            ai = (st.pinion.bending + st.pinion.shear + st.pinion.compression + st.pinion_body_foundation) * wz
+            print(f"    {key:5.1f} {fmt(ai)}   {fmt(a[0])}    {fmt(b[0])}      {b[0] / a[0]:6.3f}     "
+                  f"{b[0] / ai:6.3f} |    {fmt(a[1])}     {fmt(b[1])}       {b[1] / a[1]:6.3f}")
 
     # ---- B: face gear
     face = FaceRack(drive, R_FACE)
@@ -629,6 +690,20 @@ def main() -> None:
     body = [body_fe("layer", levels[-1], [r[3]], 2 * face.y0, face)[0] for r in rows]
     run_member("face gear", rows, lambda lv, n: face_fe(face, lv, n, bw), levels, body,
                lambda st: (st.face_gear, st.face_gear_body_foundation, st.face_gear_contact), None, three)
+
+    # ---- D: a prismatic tooth (no taper), clamped: beam theory's own error at these proportions
+    rect = FaceRack.__new__(FaceRack)
+    rect.al, rect.height, rect.y0 = 0.0, face.height, ys[0]
+    rect.ytip, rect.layer, rect.pitch = ys[0], face.layer, 3.0 * ys[0]
+    print(f"\nD. prismatic tooth {2 * rect.y0:.3f} mm thick (the pinion's root thickness), {rect.height:.3f} mm high,"
+          " clamped at its root, loaded square to the centre line (alpha1 = 0) at the same heights as B:")
+    r, nd = face_fe(rect, levels[-1], 1, bw)
+    print("    load  an bend  an shear  an beam  FE clamp  FE/an  shear coefficient that would match")
+    x_r = np.linspace(0.0, rect.height, 11)
+    for hh, v in zip(FACE_HEIGHTS, r):
+        bd, sh, _ = beam_terms(x_r, np.full_like(x_r, rect.y0), hh, rect.y0, 0.0)
+        print(f"    {hh:5.1f} {fmt(bd)}  {fmt(sh)} {fmt(bd + sh)}  {fmt(v[2])} {v[2] / (bd + sh):6.3f}    "
+              f"{1.2 * (v[2] - bd) / sh:6.3f}")
 
 
 if __name__ == "__main__":
