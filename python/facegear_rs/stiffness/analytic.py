@@ -878,7 +878,13 @@ def analytic_contact(
     peak 0.87-1.15 of the LTCA's at 400 and 1600 N m, 1.12-1.43 at 3200 N m, where a modified
     pinion's loaded TE (its 10-14 um unloaded TE less an approach that swings about as much)
     is 5 um peak to peak and a few per cent of the approach move it by tens of per cent. With
-    "sainsot" the approach is 1.15-1.25 times the LTCA's.
+    "sainsot" the approach is 1.15-1.25 times the LTCA's. Where the slice model errs, term by
+    term against an exact 2D plane-strain FE of the same sections (benchmarks/tooth_2d_fe.py):
+    the bodies are exact (within 0.3 %), the cantilever's bending, shear (coefficient 1.2) and
+    compression over-predict the stubby teeth's deflection by 1.2-2 times (pinion) and 1.4-3.9
+    times (face gear), the tooth standing on the body stiffens the pinion's body by 5-12 %
+    against beam root stresses on a free surface, and Weber's contact approach is 4-16 % too
+    small; these partly cancel, to 10-16 % too compliant at the pinion's surface point in 2D.
     """
     drive = check_drive(drive)
     flank = check_flank(flank)
