@@ -90,6 +90,13 @@ def test_coupling_the_teeth_through_their_bodies_softens_shared_contact_only(dri
     assert sainsot.mean_k_N_per_m < 0.95 * alone.mean_k_N_per_m
 
 
+def test_a_deeper_face_gear_rim_is_a_softer_mesh(drive) -> None:  # type: ignore[no-untyped-def]
+    # the rim layer on its rigid back plane: the deeper, the more compliant (thin-layer limit stiff)
+    k = [analytic_contact(drive, None, 1600.0, n_angles=10, face_gear_rim_mm=h).mean_k_N_per_m
+         for h in (0.7, 14.3, 100.0)]
+    assert k[0] > k[1] > k[2], k
+
+
 def test_the_modification_changes_km_where_its_gaps_open(standard, parabolic) -> None:  # type: ignore[no-untyped-def]
     ks, kp = standard.phases["k_N_per_m"].to_numpy(), parabolic.phases["k_N_per_m"].to_numpy()
     ns, np_ = standard.phases["pairs_loaded"].to_numpy(), parabolic.phases["pairs_loaded"].to_numpy()
@@ -161,6 +168,8 @@ def test_excitation_uses_the_contact_model_by_default(drive) -> None:  # type: i
         (dict(pinion_hfi=0.5), "pinion_hfi"),
         (dict(body="rigid"), "body"),
         (dict(face_gear_rim_mm=0.0), "face_gear_rim_mm"),
+        (dict(face_gear_rim_mm=0.5), "face_gear_rim_mm"),  # below 0.1 module
+        (dict(pinion_hfi=1.0), "pinion_hfi"),  # no bore below the root for the elastic ring
     ],
 )
 def test_bad_input_names_the_field(drive, kw, match) -> None:  # type: ignore[no-untyped-def]

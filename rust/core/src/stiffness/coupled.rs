@@ -463,6 +463,13 @@ struct Bodies {
 impl Bodies {
     fn new(m: &Model, drive: &Drive, opts: &CoupledOptions) -> Result<Bodies> {
         let offs: Vec<i64> = (-MAX_TOOTH_OFFSET..=MAX_TOOTH_OFFSET).collect();
+        if !(opts.pinion_hfi > 1.0) {
+            return Err(Error::invalid("pinion_hfi", opts.pinion_hfi, "a root-to-bore ratio in (1, 10] for the elastic bodies (a bore below the root)"));
+        }
+        if !opts.face_gear_rim_mm.is_nan() {
+            let (lo, hi) = (0.1 * drive.module_mm, drive.inner_radius_mm);
+            check_range("face_gear_rim_mm", opts.face_gear_rim_mm, lo, hi, false, false)?;
+        }
         let b = m.pinion.root_radius;
         let ring = Body::ring(b, b / opts.pinion_hfi, drive.pinion_teeth, m.mat)?;
         let pinion = ring.root_compliances(b, 2.0 * m.pinion.section.half_thickness_mm[0], &offs)?;
