@@ -860,9 +860,10 @@ def analytic_contact(
     beam-theory root stresses (as Sainsot et al. 2004 load theirs), the pinion's annulus on a
     fixed bore of r_f / ``pinion_hfi`` (> 1) and the face gear's rim, a layer
     ``face_gear_rim_mm`` thick (default the tooth depth; allowed 0.1 module to the inner
-    radius) on its rigid back plane: the bodies of the loaded TCA's FE models. "coupled" also couples the pairs engaged together through them (a load on one
-    tooth moves its neighbours' roots; on the paper's pinion mostly the wind-up of the rim on
-    its bore), "elastic" leaves each tooth alone. "sainsot": Sainsot's fitted foundation for
+    radius) on its rigid back plane: the bodies of the loaded TCA's FE models. "coupled" also
+    couples the pairs engaged together through them (a load on one tooth moves its neighbours'
+    roots; on the paper's pinion mostly the wind-up of the rim on its bore), "elastic" leaves
+    each tooth alone. "sainsot": Sainsot's fitted foundation for
     ``pinion_hfi`` and ``face_gear_hfi`` (the face gear then on a ring R / h_fi deep at its
     radius R), each tooth alone: the body of `mesh_stiffness`.
     ``plane_strain``, ``pinion_hfi``, ``face_gear_hfi``: see `mesh_stiffness`;
