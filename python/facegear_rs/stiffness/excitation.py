@@ -165,7 +165,8 @@ def excitation(
     ``n_path`` are the superposition's grids, not used here; ``contact_path`` must be None
     and ``contact_model`` "slices"): each
     pinion's own contact lines and unloaded gaps on the real surfaces, slices coupled
-    along the face, the load shared by the pairs with their gaps. ``km`` = (phase, the
+    along the face on the members' elastic bodies (the teeth coupled through them), the
+    load shared by the pairs with their gaps. ``km`` = (phase, the
     secant stiffness F_n / approach in N/m), closed at phase 1; ``te`` as for the
     superposition below (zero for the unmodified drive, else the unloaded TCA's envelope
     on the same phase origin), so that e + F_n / k_m is the analysis' loaded TE up to the
