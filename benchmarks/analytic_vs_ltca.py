@@ -39,7 +39,7 @@ import time
 import numpy as np
 
 import facegear_rs as fg
-from facegear_rs.stiffness.analytic import BODY_MODELS, analytic_contact
+from facegear_rs.stiffness.analytic import BODY_MODELS, TOOTH_MODELS, analytic_contact
 from facegear_rs.stiffness.ltca import ARCSEC, DEFAULT_MESH_DENSITY, loaded_tca, pair_stiffness
 
 PINIONS = {"standard": None, "parabolic": fg.Modification.parabolic(), "higher_order": fg.Modification.higher_order()}
@@ -71,7 +71,7 @@ def decompose(d: fg.FaceGearDrive, args: argparse.Namespace, to_um: float) -> No
           f"{'deep':>13} {'deep uncoupled':>15}")
     for torque in args.torques:
         for name, mod in PINIONS.items():
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body, tooth=args.tooth)
             for dens in args.densities:
                 cells = []
                 for fg_rim in (None, rim):
@@ -88,7 +88,7 @@ def uncoupled_rows(d: fg.FaceGearDrive, args: argparse.Namespace):  # type: igno
     body = "elastic" if args.body == "coupled" else args.body  # each tooth alone on both sides
     for torque in args.torques:
         for name, mod in PINIONS.items():
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=body)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=body, tooth=args.tooth)
             for dens in args.densities:
                 r = loaded_tca(d, mod, torque, n_angles=args.angles, mesh_density=dens, pair_coupling=False)
                 yield torque, name, dens, a, r
@@ -100,6 +100,8 @@ def main() -> None:
     ap.add_argument("--densities", type=int, nargs="+", default=sorted({DEFAULT_MESH_DENSITY, 3}))
     ap.add_argument("--angles", type=int, default=40)
     ap.add_argument("--uncoupled", action="store_true", help="analytic slices without coupling along the face")
+    ap.add_argument("--tooth", default="plane", choices=TOOTH_MODELS,
+                    help="the analytic's tooth slices (analytic_contact's tooth)")
     ap.add_argument("--body", default="coupled", choices=BODY_MODELS,
                     help="the analytic's bodies under the roots (analytic_contact's body)")
     ap.add_argument("--decompose", action="store_true",
@@ -108,7 +110,7 @@ def main() -> None:
     d = fg.FaceGearDrive.paper()
     to_um = ARCSEC * d.face_gear_teeth / d.pinion_teeth * d.moment_arm_mm(d.pinion_pitch_radius_mm) * 1e3
     print(f"paper pair, {args.angles} phases; analytic {'uncoupled' if args.uncoupled else 'coupled'} slices, "
-          f"body {args.body}; "
+          f"body {args.body}, tooth {args.tooth}; "
           "ratio = analytic / LTCA")
     head = (f"{'pinion':>12} {'T N m':>6} {'dens':>4} | {'mean k_m an':>11} {'ltca':>9} {'ratio':>6} | "
             f"{'pp/mean an':>10} {'ltca':>6} {'ratio':>6} | {'LTE pp um an':>12} {'ltca':>6} {'ratio':>6} | "
@@ -119,7 +121,7 @@ def main() -> None:
     for torque in args.torques:
         for name, mod in PINIONS.items():
             t0 = time.perf_counter()
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body, tooth=args.tooth)
             times.append(time.perf_counter() - t0)
             ka = a.phases["k_N_per_m"].to_numpy()
             sa = a.pair_stiffness

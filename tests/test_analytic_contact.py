@@ -167,6 +167,7 @@ def test_excitation_uses_the_contact_model_by_default(drive) -> None:  # type: i
         (dict(misalignment="x"), "misalignment"),
         (dict(pinion_hfi=0.5), "pinion_hfi"),
         (dict(body="rigid"), "body"),
+        (dict(tooth="shell"), "tooth"),
         (dict(face_gear_rim_mm=0.0), "face_gear_rim_mm"),
         (dict(face_gear_rim_mm=0.5), "face_gear_rim_mm"),  # below 0.1 module
         (dict(pinion_hfi=1.0), "pinion_hfi"),  # no bore below the root for the elastic ring
@@ -183,8 +184,8 @@ def test_bad_input_names_the_field(drive, kw, match) -> None:  # type: ignore[no
 def test_mean_km_within_10_percent_of_the_uncoupled_loaded_tca(drive) -> None:  # type: ignore[no-untyped-def]
     """The analytic contact with each tooth alone on its elastic body (``body="elastic"``)
     against the loaded TCA whose pairs do not share the FE tooth bodies (``pair_coupling=False``):
-    the mean k_m of the three pinions within 10 % (measured 0.948 to 0.957 at 1600 N m with 40
-    angles, the ring FE model; 0.83 to 0.85 on Sainsot's foundation). The loaded TE and the
+    the mean k_m of the three pinions within 10 % (measured 1.041 to 1.050 at 1600 N m with 40
+    angles, the ring FE model; 0.95 with the beam teeth, 0.83 to 0.85 on Sainsot's foundation). The loaded TE and the
     first-contact stiffness are compared in benchmarks/analytic_vs_ltca.py."""
     pytest.importorskip("skfem")
     from facegear_rs.stiffness.ltca import loaded_tca
@@ -195,28 +196,30 @@ def test_mean_km_within_10_percent_of_the_uncoupled_loaded_tca(drive) -> None:  
         assert a.mean_k_N_per_m / r.mean_k_N_per_m == pytest.approx(1.0, abs=0.1), mod
 
 
-def test_within_the_issue_bounds_of_the_coupled_loaded_tca_at_1600_Nm(drive) -> None:  # type: ignore[no-untyped-def]
-    """Issue 11's targets at the paper's torque, for the three pinions: mean k_m and loaded TE
-    peak to peak within 20 % of the (default, coupled) loaded TCA, the single-pair stiffness at
-    first contact within 20 % of the FE's (measured with 40 angles, benchmarks/analytic_vs_ltca.py:
-    mean k_m 0.958, 0.956, 0.955; loaded TE 1.15, 0.93, 0.87; first contact 0.951, 0.952, 0.942).
-    Two independent models: slices coupled along the face on plane elastic bodies with Weber's
-    line contact against FE rings with a half-space near field. (At 3200 N m the modified
-    pinions' loaded TE is not within 20 %: the analytic_contact docstring.)"""
+def test_within_the_issue_bounds_of_the_coupled_loaded_tca(drive) -> None:  # type: ignore[no-untyped-def]
+    """Issue 11's targets, for the three pinions at 400, 1600 and 3200 N m: mean k_m and loaded
+    TE peak to peak within 20 % of the (default, coupled) loaded TCA, the single-pair stiffness
+    at first contact within 20 % of the FE's (measured with 20 angles: mean k_m 1.036-1.068,
+    loaded TE 0.967-1.083, first contact 1.023-1.067; with 40 angles in
+    benchmarks/analytic_vs_ltca.py 1.036-1.068, 0.964-1.083, 1.020-1.071). Two independent
+    models: plane FE sections of the teeth coupled along the face on plane elastic bodies with
+    Weber's line contact, against 3D FE rings with a half-space near field."""
     pytest.importorskip("skfem")
     from facegear_rs.stiffness.ltca import ARCSEC, loaded_tca, pair_stiffness
 
     arm = drive.moment_arm_mm(drive.pinion_pitch_radius_mm)
     to_um = ARCSEC * drive.face_gear_teeth / drive.pinion_teeth * arm * 1e3
     out = []
-    for mod in (None, Modification.parabolic(), Modification.higher_order()):
-        a = analytic_contact(drive, mod, 1600.0, n_angles=20)
-        r = loaded_tca(drive, mod, 1600.0, n_angles=20, mesh_density=1)
-        ps = pair_stiffness(drive, mod, 1600.0, n_angles=20, mesh_density=1)
-        t0, k_fe = float(ps["t_pitch"][0]), float(ps["k_N_per_m"][0])
-        k_an = float(np.interp(t0, a.pair_stiffness["t_pitch"].to_numpy(), a.pair_stiffness["k_N_per_m"].to_numpy()))
-        out.append((a.mean_k_N_per_m / r.mean_k_N_per_m, a.te_loaded_pp_um / (r.te_loaded_pp_arcsec * to_um),
-                    k_an / k_fe))
+    for torque in (400.0, 1600.0, 3200.0):
+        for mod in (None, Modification.parabolic(), Modification.higher_order()):
+            a = analytic_contact(drive, mod, torque, n_angles=20)
+            r = loaded_tca(drive, mod, torque, n_angles=20, mesh_density=1)
+            ps = pair_stiffness(drive, mod, torque, n_angles=20, mesh_density=1)
+            t0, k_fe = float(ps["t_pitch"][0]), float(ps["k_N_per_m"][0])
+            sa = a.pair_stiffness
+            k_an = float(np.interp(t0, sa["t_pitch"].to_numpy(), sa["k_N_per_m"].to_numpy()))
+            out.append((a.mean_k_N_per_m / r.mean_k_N_per_m, a.te_loaded_pp_um / (r.te_loaded_pp_arcsec * to_um),
+                        k_an / k_fe))
     assert all(abs(x - 1.0) <= 0.2 for row in out for x in row), out
 
 

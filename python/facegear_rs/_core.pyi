@@ -182,6 +182,7 @@ def stiffness_coupled_contact(
     pinion_hfi: float,
     face_gear_hfi: float,
     body: str,
+    tooth: str,
     face_gear_rim_mm: float | None,
     flank: str,
     threads: int | None,

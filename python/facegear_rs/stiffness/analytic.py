@@ -59,6 +59,7 @@ from ..tca.unloaded import Misalignment, tca
 
 __all__ = [
     "BODY_MODELS",
+    "TOOTH_MODELS",
     "AnalyticContact",
     "ContactPath",
     "HertzContact",
@@ -88,6 +89,11 @@ __all__ = [
 #: (the same bodies, each tooth alone) and "sainsot" (Sainsot et al. 2004's fitted foundation
 #: for h_fi, each tooth alone).
 BODY_MODELS = ("coupled", "elastic", "sainsot")
+
+#: Tooth slices of `analytic_contact` (``tooth``): "plane" (default: the plane FE of the section
+#: clamped at its root, core ``stiffness::section_fe``) or "beam" (the potential-energy cantilever
+#: of `mesh_stiffness`: bending, shear with coefficient 1.2, compression).
+TOOTH_MODELS = ("plane", "beam")
 
 PATH_COLUMNS = ("t_pitch", "R_mm", "width_mm", "pinion_radius_mm", "face_gear_height_mm", "gap_mm")
 
@@ -831,6 +837,7 @@ def analytic_contact(
     pinion_hfi: float = 2.0,
     face_gear_hfi: float = 2.0,
     body: str = "coupled",
+    tooth: str = "plane",
     face_gear_rim_mm: float | None = None,
     flank: Flank = DEFAULT_FLANK,
     threads: int | None = None,
@@ -903,6 +910,7 @@ def analytic_contact(
     pinion_hfi = check_float("pinion_hfi", pinion_hfi, 1.0, 10.0)
     face_gear_hfi = check_float("face_gear_hfi", face_gear_hfi, 1.0, 10.0)
     body = check_choice("body", body, BODY_MODELS)
+    tooth = check_choice("tooth", tooth, TOOTH_MODELS)
     if face_gear_rim_mm is not None:
         face_gear_rim_mm = check_float("face_gear_rim_mm", face_gear_rim_mm, 0.0, math.inf, True, True)
     threads = check_threads(threads)
@@ -914,7 +922,7 @@ def analytic_contact(
     t_mid = 0.5 * (first + last)
     ph, pr, sp, info = _core.stiffness_coupled_contact(
         drive, mod, mis, phi_mid, t_mid, path.engagement_ratio, load, n_angles, n_slices, n_height,
-        zone_mm, bool(coupling), bool(plane_strain), pinion_hfi, face_gear_hfi, body, face_gear_rim_mm, flank,
+        zone_mm, bool(coupling), bool(plane_strain), pinion_hfi, face_gear_hfi, body, tooth, face_gear_rim_mm, flank,
         threads,
     )
     # face-gear rotation per um of normal approach: (N1 / N2) / R1, R1 = r_b1 cos(beta_b)

@@ -273,9 +273,12 @@ def contact_pairs(res: AnalyticContact) -> dict[str, Any]:
     above the touching pair's (m along the line of action). Law P = k(u) d with k = F_j / (delta
     - g_j), the secant of the pair's own load F_j at its compression delta - g_j in the solved
     contact (delta the approach of the phase), and, where the pair carries nothing, its
-    single-pair secant stiffness (``res.pair_stiffness``). So at the analysis' load the pairs
-    reproduce its load sharing and approach exactly (the quasi-static reduction of
-    mesh_pairs.md); at other loads they are linear about it.
+    single-pair secant stiffness (``res.pair_stiffness``). A pair that carries nothing although
+    its own gap is closed (its loaded neighbours hold its tooth off through the bodies,
+    ``body="coupled"``) takes the approach as its gap: the lower bound of the approach at which
+    it starts to carry load. So at the analysis' load the pairs reproduce its load sharing and
+    approach exactly (the quasi-static reduction of mesh_pairs.md); at other loads they are
+    linear about it.
     """
     # numpy, not polars expressions (join/sort deadlock in a forked child)
     ph_s = res.phases["phase"].to_numpy()
@@ -290,6 +293,8 @@ def contact_pairs(res: AnalyticContact) -> dict[str, Any]:
     sp_o = np.argsort(sp_t, kind="stable")
     k_alone = np.interp(t, sp_t[sp_o], res.pair_stiffness["k_N_per_m"].to_numpy()[sp_o])
     loaded = (load > 0.0) & (comp > 0.0)
+    held = (load <= 0.0) & (comp > 0.0)  # held off by its neighbours through the bodies
+    gap = np.where(held, ph_d[at] * 1e-6, gap)
     k = np.where(loaded, load / np.where(loaded, comp, 1.0), k_alone)
     shift = int(math.ceil(float(t.max()) - 1.0 - 1e-12))
     n_pairs = int(math.ceil(shift - float(t.min()) - 1e-12)) + 1

@@ -403,7 +403,7 @@ fn stiffness_effective_modulus_mpa(
 /// (phases, pairs, single-pair, figures) for a total normal load (N).
 #[pyfunction]
 #[pyo3(signature = (drive, modification, misalignment, phi_mid_rad, t_mid, engagement_ratio, load_n, n_angles,
-    n_radial, n_height, zone_mm, coupling, plane_strain, pinion_hfi, face_gear_hfi, body, face_gear_rim_mm, flank, threads))]
+    n_radial, n_height, zone_mm, coupling, plane_strain, pinion_hfi, face_gear_hfi, body, tooth, face_gear_rim_mm, flank, threads))]
 #[allow(clippy::too_many_arguments)]
 fn stiffness_coupled_contact<'py>(
     py: Python<'py>,
@@ -423,6 +423,7 @@ fn stiffness_coupled_contact<'py>(
     pinion_hfi: Real,
     face_gear_hfi: Real,
     body: &str,
+    tooth: &str,
     face_gear_rim_mm: Option<Real>,
     flank: Wrap<Flank>,
     threads: Threads,
@@ -432,6 +433,11 @@ fn stiffness_coupled_contact<'py>(
         "elastic" => coupled::BodyModel::Elastic,
         "sainsot" => coupled::BodyModel::Sainsot,
         _ => return Err(Error::invalid("body", body, "\"coupled\", \"elastic\" or \"sainsot\"").into()),
+    };
+    let tooth = match tooth {
+        "plane" => coupled::ToothModel::Plane,
+        "beam" => coupled::ToothModel::Beam,
+        _ => return Err(Error::invalid("tooth", tooth, "\"plane\" or \"beam\"").into()),
     };
     let (d, m) = (drive.0, modification.0);
     let origin = coupled::PhaseOrigin { phi_mid: phi_mid_rad.0, t_mid: t_mid.0, engagement_ratio: engagement_ratio.0 };
@@ -445,6 +451,7 @@ fn stiffness_coupled_contact<'py>(
         pinion_hfi: pinion_hfi.0,
         face_gear_hfi: face_gear_hfi.0,
         body,
+        tooth,
         face_gear_rim_mm: face_gear_rim_mm.map_or(f64::NAN, |r| r.0),
         flank: flank.0,
         misalignment: misalignment.0,

@@ -122,7 +122,7 @@ pub struct Body {
 
 /// Lame constants of the plane problem: (lambda, mu) with lambda replaced
 /// by 2 lambda mu / (lambda + 2 mu) in plane stress.
-fn lame(mat: &Material) -> (f64, f64) {
+pub(crate) fn lame(mat: &Material) -> (f64, f64) {
     let (e, nu) = (mat.youngs_modulus_mpa, mat.poissons_ratio);
     let mu = e / (2.0 * (1.0 + nu));
     let lam = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
@@ -135,22 +135,22 @@ fn lame(mat: &Material) -> (f64, f64) {
 
 /// Symmetric banded matrix (lower band, `bw` sub-diagonals) and its
 /// Cholesky solve.
-struct Band {
-    n: usize,
-    bw: usize,
-    a: Vec<f64>,
+pub(crate) struct Band {
+    pub(crate) n: usize,
+    pub(crate) bw: usize,
+    pub(crate) a: Vec<f64>,
 }
 
 impl Band {
-    fn new(n: usize, bw: usize) -> Band {
+    pub(crate) fn new(n: usize, bw: usize) -> Band {
         Band { n, bw, a: vec![0.0; n * (bw + 1)] }
     }
-    fn add(&mut self, i: usize, j: usize, v: f64) {
+    pub(crate) fn add(&mut self, i: usize, j: usize, v: f64) {
         let (i, j) = if i >= j { (i, j) } else { (j, i) };
         debug_assert!(i - j <= self.bw);
         self.a[i * (self.bw + 1) + (i - j)] += v;
     }
-    fn at(&self, i: usize, j: usize) -> f64 {
+    pub(crate) fn at(&self, i: usize, j: usize) -> f64 {
         let (i, j) = if i >= j { (i, j) } else { (j, i) };
         if i - j > self.bw {
             0.0
@@ -158,8 +158,19 @@ impl Band {
             self.a[i * (self.bw + 1) + (i - j)]
         }
     }
-    /// In-place Cholesky; then solves for each right-hand side.
-    fn solve(mut self, rhs: &mut [Vec<f64>]) -> Result<()> {
+    /// Fix dof i: its row and column zero, its diagonal 1.
+    pub(crate) fn pin(&mut self, i: usize) {
+        let w = self.bw + 1;
+        for j in i.saturating_sub(self.bw)..(i + self.bw + 1).min(self.n) {
+            if j != i {
+                let (a, b) = if i >= j { (i, j) } else { (j, i) };
+                self.a[a * w + (a - b)] = 0.0;
+            }
+        }
+        self.a[i * w] = 1.0;
+    }
+    /// In-place Cholesky factor L (lower band).
+    pub(crate) fn factor(mut self) -> Result<Band> {
         let (n, bw) = (self.n, self.bw);
         let w = bw + 1;
         for i in 0..n {
@@ -172,7 +183,7 @@ impl Band {
                 }
                 if i == j {
                     if !(s > 0.0) {
-                        return Err(Error::Numerical { what: "body harmonic".into(), detail: "stiffness not positive definite".into() });
+                        return Err(Error::Numerical { what: "banded stiffness".into(), detail: "not positive definite".into() });
                     }
                     self.a[i * w] = s.sqrt();
                 } else {
@@ -180,21 +191,32 @@ impl Band {
                 }
             }
         }
+        Ok(self)
+    }
+    /// Solve with a factor from `factor`, in place.
+    pub(crate) fn solve_factored(&self, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let w = bw + 1;
+        for i in 0..n {
+            let mut s = b[i];
+            for k in i.saturating_sub(bw)..i {
+                s -= self.a[i * w + (i - k)] * b[k];
+            }
+            b[i] = s / self.a[i * w];
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for k in i + 1..(i + bw + 1).min(n) {
+                s -= self.a[k * w + (k - i)] * b[k];
+            }
+            b[i] = s / self.a[i * w];
+        }
+    }
+    /// Factor and solve each right-hand side.
+    fn solve(self, rhs: &mut [Vec<f64>]) -> Result<()> {
+        let f = self.factor()?;
         for b in rhs.iter_mut() {
-            for i in 0..n {
-                let mut s = b[i];
-                for k in i.saturating_sub(bw)..i {
-                    s -= self.a[i * w + (i - k)] * b[k];
-                }
-                b[i] = s / self.a[i * w];
-            }
-            for i in (0..n).rev() {
-                let mut s = b[i];
-                for k in i + 1..(i + bw + 1).min(n) {
-                    s -= self.a[k * w + (k - i)] * b[k];
-                }
-                b[i] = s / self.a[i * w];
-            }
+            f.solve_factored(b);
         }
         Ok(())
     }
@@ -280,18 +302,8 @@ fn harmonic(curved: bool, radius: f64, depth: f64, n: usize, k: f64, lam: f64, m
         }
     }
     // The fixed end (last node) and, for n = 0, the dofs of no energy: pinned.
-    let pin = |kmat: &mut Band, i: usize| {
-        for j in i.saturating_sub(5)..(i + 6).min(ndof) {
-            if j != i {
-                let (a, b) = if i >= j { (i, j) } else { (j, i) };
-                kmat.a[a * 6 + (a - b)] = 0.0;
-            }
-        }
-        let v = kmat.at(i, i);
-        kmat.add(i, i, 1.0 - v);
-    };
-    pin(&mut kmat, ndof - 2);
-    pin(&mut kmat, ndof - 1);
+    kmat.pin(ndof - 2);
+    kmat.pin(ndof - 1);
     if n == 0 {
         // Two decoupled problems: U (compression) and V (torsion / shear).
         let mut ku = Band::new(ndof, 5);
@@ -299,8 +311,8 @@ fn harmonic(curved: bool, radius: f64, depth: f64, n: usize, k: f64, lam: f64, m
         let mut kv = Band::new(ndof, 5);
         kv.a.clone_from(&kmat.a);
         for i in 0..nodes {
-            pin(&mut ku, 2 * i + 1);
-            pin(&mut kv, 2 * i);
+            ku.pin(2 * i + 1);
+            kv.pin(2 * i);
         }
         let mut fu = vec![vec![0.0; ndof]];
         fu[0][0] = 1.0;

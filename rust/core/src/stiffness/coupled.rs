@@ -112,6 +112,7 @@
 //! Units: mm, N, MPa inside; k in N/m in the outputs.
 
 use super::body::{quad, root_load, Body};
+use super::section_fe::{SectionFe, DEFAULT_NX, DEFAULT_NY};
 use super::hertz::weber_line_compliance;
 use super::mesh::{Model, StiffnessOptions};
 use super::tooth::{beam_compliance, foundation_compliance, Material, SliceLoad, ToothSection};
@@ -146,12 +147,23 @@ pub struct CoupledOptions {
     pub face_gear_hfi: f64,
     /// The members' bodies under the tooth roots (module doc, "Bodies").
     pub body: BodyModel,
+    /// The teeth themselves (module doc, "Compliance of a pair").
+    pub tooth: ToothModel,
     /// Face-gear rim below the roots for the elastic bodies (its layer's
     /// thickness), mm; NaN: the tooth depth (the loaded TCA's FE rim).
     pub face_gear_rim_mm: f64,
     pub flank: Flank,
     pub misalignment: Misalignment,
     pub threads: Option<usize>,
+}
+
+/// How a tooth slice deflects on its root (the foundation apart).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ToothModel {
+    /// The plane FE of its section clamped at the root (`section_fe`).
+    Plane,
+    /// The potential-energy cantilever (`tooth::beam_compliance`).
+    Beam,
 }
 
 /// How the members' bodies under the tooth roots are modelled.
@@ -181,6 +193,7 @@ impl Default for CoupledOptions {
             pinion_hfi: 2.0,
             face_gear_hfi: 2.0,
             body: BodyModel::Coupled,
+            tooth: ToothModel::Plane,
             face_gear_rim_mm: f64::NAN,
             flank: Flank::Plus,
             misalignment: Misalignment::default(),
@@ -527,6 +540,45 @@ impl Bodies {
     }
 }
 
+/// The plane FE sections of both members' teeth (`ToothModel::Plane`): the
+/// pinion's one section, the face gear's at the radii of the bodies' table.
+struct PlaneTeeth {
+    pinion: SectionFe,
+    face_r: Vec<f64>,
+    face: Vec<SectionFe>,
+}
+
+impl PlaneTeeth {
+    fn new(m: &Model, drive: &Drive, threads: Option<usize>) -> Result<PlaneTeeth> {
+        let (r0, r1) = (drive.inner_radius_mm, drive.outer_radius_mm);
+        let radii: Vec<f64> = (0..FACE_BODY_RADII).map(|i| r0 + (r1 - r0) * i as f64 / (FACE_BODY_RADII - 1) as f64).filter(|&r| m.rack(r).is_some()).collect();
+        if radii.is_empty() {
+            return Err(Error::Numerical { what: "face-gear sections".into(), detail: "no face-gear tooth section on the face width".into() });
+        }
+        let (pinion, face) = run_in_pool(threads, || {
+            rayon::join(
+                || SectionFe::new(&m.pinion.section, m.mat, DEFAULT_NX, DEFAULT_NY),
+                || radii.par_iter().map(|&r| SectionFe::new(&m.rack(r).unwrap().section, m.mat, DEFAULT_NX, DEFAULT_NY)).collect::<Result<Vec<_>>>(),
+            )
+        })?;
+        Ok(PlaneTeeth { pinion: pinion?, face_r: radii, face: face? })
+    }
+
+    /// The face gear's section compliance at radius r for `load` (linear between the table's sections).
+    fn face(&self, r: f64, load: SliceLoad) -> f64 {
+        let n = self.face_r.len();
+        if n == 1 || r <= self.face_r[0] {
+            return self.face[0].compliance(load);
+        }
+        if r >= self.face_r[n - 1] {
+            return self.face[n - 1].compliance(load);
+        }
+        let i = self.face_r.partition_point(|&x| x <= r) - 1;
+        let w = (r - self.face_r[i]) / (self.face_r[i + 1] - self.face_r[i]);
+        (1.0 - w) * self.face[i].compliance(load) + w * self.face[i + 1].compliance(load)
+    }
+}
+
 /// Distance of a face-gear point (S2) from the shaper axis in the meshing
 /// position of its section: |R cos(gamma) + h sin(gamma)|.
 fn shaper_distance(drive: &Drive, x2: [f64; 3]) -> f64 {
@@ -534,7 +586,7 @@ fn shaper_distance(drive: &Drive, x2: [f64; 3]) -> f64 {
     (r * drive.shaft_angle.cos() + x2[2] * drive.shaft_angle.sin()).abs()
 }
 
-fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bool, bodies: Option<&Bodies>) -> Result<Option<PairSlices>> {
+fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bool, bodies: Option<&Bodies>, teeth: Option<&PlaneTeeth>) -> Result<Option<PairSlices>> {
     // Keep the lines whose face-gear radius has a local rack (outside the shaper base circle).
     let v: Vec<Valley> = v.into_iter().filter(|x| m.rack(x.x2[0].hypot(x.x2[1])).is_some()).collect();
     if v.is_empty() {
@@ -575,12 +627,16 @@ fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bo
         g_pin.push(gp_i);
         g_face.push(gf_i);
         w_all.push(w_z);
-        for (chain, section, load, theta_f, hfi, body) in [
-            (&mut pin, &m.pinion.section, lp, m.pinion.theta_f(), m.opts.pinion_hfi, bodies.map(|b| b.pinion(0)).transpose()?),
+        let plane = teeth.map(|t| (t.pinion.compliance(lp), t.face(radius[i], lf)));
+        for (chain, section, load, theta_f, hfi, body, plane) in [
+            (&mut pin, &m.pinion.section, lp, m.pinion.theta_f(), m.opts.pinion_hfi, bodies.map(|b| b.pinion(0)).transpose()?, plane.map(|p| p.0)),
             (&mut face, &rack.section, lf, rack.section.half_thickness_mm[0] / radius[i], m.opts.face_gear_hfi,
-             bodies.map(|b| b.face(radius[i], 0)).transpose()?),
+             bodies.map(|b| b.face(radius[i], 0)).transpose()?, plane.map(|p| p.1)),
         ] {
-            let beam = beam_compliance(section, load, m.mat)?;
+            let tooth = match plane {
+                Some(c) => c,
+                None => beam_compliance(section, load, m.mat)?.total(),
+            };
             let found = match body {
                 Some(g) => {
                     let u = root_load(load);
@@ -588,7 +644,7 @@ fn pair_slices(m: &Model, drive: &Drive, v: Vec<Valley>, zone: f64, coupling: bo
                 }
                 None => foundation_compliance(section, load, theta_f, hfi, m.mat.youngs_modulus_mpa)?,
             };
-            let total = beam.total() + found;
+            let total = tooth + found;
             let (gp, b) = plate_coefficients(section, load, m.mat, found, total)?;
             chain.z.push(z);
             chain.c_slice.push(total / w_z * cos2);
@@ -879,6 +935,10 @@ pub fn coupled_contact(drive: &Drive, modification: &Modification, origin: Phase
         BodyModel::Elastic | BodyModel::Coupled => Some(Bodies::new(&m, drive, opts)?),
     };
     let coupled_bodies = if opts.body == BodyModel::Coupled { bodies.as_ref() } else { None };
+    let teeth = match opts.tooth {
+        ToothModel::Plane => Some(PlaneTeeth::new(&m, drive, opts.threads)?),
+        ToothModel::Beam => None,
+    };
     let n = opts.n_angles;
     let pitch = 2.0 * PI / drive.pinion_teeth as f64;
     let k_lo = -(n as i64);
@@ -911,7 +971,7 @@ pub fn coupled_contact(drive: &Drive, modification: &Modification, origin: Phase
     let slices: Vec<Option<PairSlices>> = run_in_pool(opts.threads, || {
         (0..ks.len())
             .into_par_iter()
-            .map(|a| if is_engaged(a) { pair_slices(&m, drive, vals[a].clone(), opts.zone_mm, opts.coupling, bodies.as_ref()) } else { Ok(None) })
+            .map(|a| if is_engaged(a) { pair_slices(&m, drive, vals[a].clone(), opts.zone_mm, opts.coupling, bodies.as_ref(), teeth.as_ref()) } else { Ok(None) })
             .collect::<Result<Vec<_>>>()
     })??;
     let engaged = |k: i64| -> Option<&PairSlices> { slices[idx_of(k)].as_ref() };

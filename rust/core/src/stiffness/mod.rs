@@ -9,6 +9,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod body;
+pub mod section_fe;
 pub mod coupled;
 pub mod hertz;
 pub mod iso6336;
