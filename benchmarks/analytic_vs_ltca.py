@@ -71,7 +71,8 @@ def decompose(d: fg.FaceGearDrive, args: argparse.Namespace, to_um: float) -> No
           f"{'deep':>13} {'deep uncoupled':>15}")
     for torque in args.torques:
         for name, mod in PINIONS.items():
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body, tooth=args.tooth)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body,
+                                 tooth=args.tooth)
             for dens in args.densities:
                 cells = []
                 for fg_rim in (None, rim):
@@ -88,7 +89,8 @@ def uncoupled_rows(d: fg.FaceGearDrive, args: argparse.Namespace):  # type: igno
     body = "elastic" if args.body == "coupled" else args.body  # each tooth alone on both sides
     for torque in args.torques:
         for name, mod in PINIONS.items():
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=body, tooth=args.tooth)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=body,
+                                 tooth=args.tooth)
             for dens in args.densities:
                 r = loaded_tca(d, mod, torque, n_angles=args.angles, mesh_density=dens, pair_coupling=False)
                 yield torque, name, dens, a, r
@@ -121,7 +123,8 @@ def main() -> None:
     for torque in args.torques:
         for name, mod in PINIONS.items():
             t0 = time.perf_counter()
-            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body, tooth=args.tooth)
+            a = analytic_contact(d, mod, torque, n_angles=args.angles, coupling=not args.uncoupled, body=args.body,
+                                 tooth=args.tooth)
             times.append(time.perf_counter() - t0)
             ka = a.phases["k_N_per_m"].to_numpy()
             sa = a.pair_stiffness
