@@ -852,9 +852,12 @@ def analytic_contact(
     included) on ``n_slices`` radial lines by ``n_height`` heights of the face gear, one
     candidate point per line (the valley of the field), the points of a pair within
     ``zone_mm`` (mm) of its smallest gap, the pairs within ``zone_mm`` of the touching
-    one. Each point is a slice of the thin-slice model (`mesh_stiffness`'s tooth
-    compliances: potential-energy bending, shear and compression, Weber's line contact at the
-    point's load) standing on its member's body; with ``coupling`` the slices of a tooth are
+    one. Each point is a slice: the tooth's section at the point (`mesh_stiffness`'s sections),
+    its own deflection by ``tooth`` (`TOOTH_MODELS`: "plane", default, the plane FE of the section
+    clamped at its root, read at the centre-line point of the load line, core
+    ``stiffness::section_fe``; "beam", `mesh_stiffness`'s potential-energy cantilever: bending,
+    shear with coefficient 1.2, compression), Weber's line contact at the point's load, standing
+    on its member's body (``body``, below); with ``coupling`` the slices of a tooth are
     coupled along the face by the plate's twisting and bending (Kantorovich-Vlasov reduction
     of the cantilever plate with the slice's own deflection shape), without it they deform
     independently. Per phase the pairs share the load through the contact problem with their
@@ -879,20 +882,19 @@ def analytic_contact(
 
     Against the loaded TCA on the paper's three pinions at 400, 1600 and 3200 N m (same
     unloaded TE, engaged pairs and gaps: only the compliance differs;
-    benchmarks/analytic_vs_ltca.py, 40 angles, FE density 1): mean k_m 0.95-0.98 of the
-    LTCA's, single-pair stiffness at first contact 0.93-0.98 of the FE's, the approach 1.03-1.08
-    times the LTCA's (growing with the torque: a load-independent excess of about 0.08 um/kN
-    on a compliance that falls with the load as the contact lines close); loaded TE peak to
-    peak 0.87-1.15 of the LTCA's at 400 and 1600 N m, 1.12-1.43 at 3200 N m, where a modified
-    pinion's loaded TE (its 10-14 um unloaded TE less an approach that swings about as much)
-    is 5 um peak to peak and a few per cent of the approach move it by tens of per cent. With
-    "sainsot" the approach is 1.15-1.25 times the LTCA's. Where the slice model errs, term by
-    term against an exact 2D plane-strain FE of the same sections (benchmarks/tooth_2d_fe.py):
-    the bodies are exact (within 0.3 %), the cantilever's bending, shear (coefficient 1.2) and
-    compression over-predict the stubby teeth's deflection by 1.2-2 times (pinion) and 1.4-3.9
-    times (face gear), the tooth standing on the body stiffens the pinion's body by 5-12 %
-    against beam root stresses on a free surface, and Weber's contact approach is 4-16 % too
-    small; these partly cancel, to 10-16 % too compliant at the pinion's surface point in 2D.
+    benchmarks/analytic_vs_ltca.py, 40 angles, FE density 1): mean k_m 1.036-1.068 of the
+    LTCA's, single-pair stiffness at first contact 1.020-1.071 of the FE's, loaded TE peak to
+    peak 0.964-1.083 of the LTCA's; the approach 0.94-0.97 times the LTCA's. With the beam
+    teeth (``tooth="beam"``) the approach is 1.03-1.08 times the LTCA's and the modified
+    pinions' loaded TE at 3200 N m (a 10-14 um unloaded TE less an approach that swings about
+    as much, 5 um peak to peak) 1.31 and 1.43 times; with "sainsot" too the approach is
+    1.15-1.25 times the LTCA's. Term by term against an exact 2D plane-strain FE of the same
+    sections (benchmarks/tooth_2d_fe.py): the bodies are exact (within 0.3 %), the plane FE
+    section agrees with it within 0.4 % for the face gear (the pinion's is clamped on the root
+    chord where that FE meets the ring's arc, 0.3 mm lower: 1-8 % more compliant), the
+    cantilever over-predicts the teeth 1.2-2 times (pinion) and 1.4-3.9 times (face gear), the
+    tooth standing on the body stiffens the pinion's body by 5-12 % against beam root stresses
+    on a free surface (not modelled), and Weber's contact approach is 4-16 % too small.
     """
     drive = check_drive(drive)
     flank = check_flank(flank)

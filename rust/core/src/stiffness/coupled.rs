@@ -23,12 +23,20 @@
 //!
 //! # Compliance of a pair
 //!
-//! Each candidate point is a slice of the thin-slice model of `mesh`: the
-//! pinion's involute section and the face gear's local rack section at the
-//! point's radius, loaded at the point's own pinion radius and height on the
-//! face gear, with bending, shear and compression by the potential-energy
-//! method (Yang & Sun 1985, Tian 2004, Chaari et al. 2009) on the body of
-//! its member (below), turned into the normal direction by cos^2(beta_b).
+//! Each candidate point is a slice: the pinion's involute section and the
+//! face gear's local rack section at the point's radius (the sections of
+//! `mesh`), loaded at the point's own pinion radius and height on the face
+//! gear, standing on the body of its member (below), turned into the normal
+//! direction by cos^2(beta_b). The tooth's own deflection (bending, shear,
+//! compression) is that of the plane FE of its section clamped at the root,
+//! at the centre-line point of the load line (`section_fe`,
+//! `ToothModel::Plane`, default; the face gear's sections at the bodies'
+//! radii, linear in between), or that of the potential-energy cantilever
+//! (Yang & Sun 1985, Tian 2004, Chaari et al. 2009; `ToothModel::Beam`, the
+//! slices of `mesh`), which over-predicts these stubby teeth 1.2-2 times
+//! (pinion) and 1.4-3.9 times (face gear) against an exact plane FE
+//! (benchmarks/tooth_2d_fe.py). The plate coefficients along the face keep
+//! the cantilever's deflection shape, scaled to the slice's compliance.
 //!
 //! # Bodies
 //!
