@@ -16,7 +16,11 @@ Tables (deflections in um under the whole normal load F_n spread uniformly along
 
 1. per member and term at the contact radius R0 and at mid face; "FE implied foundation" is
    the FE total less the analytic bending, shear, compression and contact: what the FE leaves
-   for the foundation if the other terms were right;
+   for the foundation if the other terms were right; then the foundation of the elastic bodies
+   (`facegear_rs.stiffness.body`: the pinion's ring on its bore, the face gear's rim layer on
+   its back plane) in place of Sainsot's, and then also the plane FE of the tooth section
+   clamped at its root in place of the cantilever's bending, shear and compression (both
+   `analytic_contact`'s defaults);
 2. the deflection along the face per member (FE, analytic);
 3. a point load: the FE's compliance of one point (smooth + local term) against the analytic
    slice of the same load (the uncoupled slice model has no spreading along the face);
@@ -113,6 +117,8 @@ class Line:
             return np.array([getattr(t, f"{member}_contact") for t in self.terms])
         if term == "body":
             return np.array([getattr(t, f"{member}_body_foundation") for t in self.terms])
+        if term == "plane":
+            return np.array([getattr(t, f"{member}_plane_tooth") for t in self.terms])
         return np.array([getattr(getattr(t, member), term) for t in self.terms])
 
     def analytic_total(self, member: str) -> np.ndarray:
@@ -171,6 +177,12 @@ def table_terms(L: Line, rows: list[tuple[str, int]]) -> None:
         body_tot = [an_tot[j] - an_rows["foundation"][j] + body[j] for j in range(2)]
         print(row("analytic total (elastic body)", body_tot))
         print(row("analytic (elastic body) / FE", [a / b for a, b in zip(body_tot, fe_tot)]))
+        plane = [L.analytic(m, "plane")[i] * p_i * um for m in MEMBERS]
+        beam = [sum(an_rows[k][j] for k in TERMS if k != "foundation") for j in range(2)]
+        print(row("analytic plane FE tooth (for the beam)", plane))
+        plane_tot = [body_tot[j] - beam[j] + plane[j] for j in range(2)]
+        print(row("analytic total (plane tooth, body)", plane_tot))
+        print(row("analytic (plane tooth, body) / FE", [a / b for a, b in zip(plane_tot, fe_tot)]))
     print("\n  whole line, work-conjugate mean deflection, um: analytic (uniform slices) / FE")
     for m in MEMBERS:
         a = float(np.sum(L.analytic_total(m) * L.seg * L.q * L.seg * L.q)) / L.load * um

@@ -606,7 +606,9 @@ class SliceTerms:
     ``pinion_body_foundation``, ``face_gear_body_foundation``: the foundation terms of the elastic
     bodies that `analytic_contact` stands its teeth on instead of Sainsot's (`facegear_rs.stiffness.body`:
     the pinion's ring on a bore of r_f / h_fi, the face gear's rim layer one tooth depth thick on
-    its back plane), mm/N.
+    its back plane), mm/N; ``pinion_plane_tooth``, ``face_gear_plane_tooth``: the tooth terms
+    (bending, shear and compression together) of the plane FE sections clamped at the root that
+    `analytic_contact` uses by default instead of the cantilever's, mm/N.
     """
 
     pinion: SliceCompliance
@@ -620,6 +622,8 @@ class SliceTerms:
     face_gear_depth_mm: float
     pinion_body_foundation: float
     face_gear_body_foundation: float
+    pinion_plane_tooth: float
+    face_gear_plane_tooth: float
 
     @property
     def pinion_total(self) -> float:
@@ -680,6 +684,7 @@ def slice_terms(
         line_length_mm=r["line_length_mm"], relative_radius_mm=r["relative_radius_mm"],
         pinion_depth_mm=r["pinion_depth_mm"], face_gear_depth_mm=r["face_gear_depth_mm"],
         pinion_body_foundation=r["pinion_body_foundation"], face_gear_body_foundation=r["face_gear_body_foundation"],
+        pinion_plane_tooth=r["pinion_plane_tooth"], face_gear_plane_tooth=r["face_gear_plane_tooth"],
     )
 
 

@@ -359,6 +359,8 @@ fn stiffness_slice_terms<'py>(
     d.set_item("face_gear_depth_mm", t.depth_face_gear_mm)?;
     d.set_item("pinion_body_foundation", t.body_pinion)?;
     d.set_item("face_gear_body_foundation", t.body_face_gear)?;
+    d.set_item("pinion_plane_tooth", t.plane_pinion)?;
+    d.set_item("face_gear_plane_tooth", t.plane_face_gear)?;
     Ok(d)
 }
 

@@ -59,6 +59,7 @@
 //! the standard rack of the drive (addendum and dedendum coefficients).
 
 use super::body::Body;
+use super::section_fe::{self, SectionFe};
 use super::hertz::{effective_modulus, line_half_width, weber_approach_one_body, weber_line_compliance};
 use super::tooth::{beam_compliance, foundation_compliance, InvoluteTooth, Material, RackTooth, SliceCompliance, SliceLoad, ToothSection};
 use crate::error::{check_positive, Error, Result};
@@ -367,6 +368,11 @@ pub struct SliceTerms {
     /// contact's), mm/N.
     pub body_pinion: f64,
     pub body_face_gear: f64,
+    /// The tooth terms (bending, shear, compression together) of the plane FE
+    /// sections clamped at the root instead of the cantilever's
+    /// (`section_fe::SectionFe`; the coupled contact's default), mm/N.
+    pub plane_pinion: f64,
+    pub plane_face_gear: f64,
 }
 
 /// The terms of the normal compliance of the slice of one path row under a
@@ -388,6 +394,12 @@ pub fn slice_terms(drive: &Drive, row: &PathRow, line_load_n_per_mm: f64, opts: 
     };
     let layer = Body::layer(m.addendum + m.dedendum, drive.face_gear_teeth, m.mat)?;
     let b_face = layer.foundation_compliance(row.radius_mm, 2.0 * face_root, lf)?;
+    let plane_p = SectionFe::new(&m.pinion.section, m.mat, section_fe::DEFAULT_NX, section_fe::DEFAULT_NY)?.compliance(lp);
+    let face_section = match &m.face_sections {
+        Some(fs) => fs.nearest(row.radius_mm).clone(),
+        None => m.rack(row.radius_mm).map(|r| r.section).ok_or_else(|| Error::invalid("radius_mm", row.radius_mm, "a face-gear radius with a local rack"))?,
+    };
+    let plane_f = SectionFe::new(&face_section, m.mat, section_fe::DEFAULT_NX, section_fe::DEFAULT_NY)?.compliance(lf);
     let w_z = row.width_mm * m.dz_dr.abs();
     let f = m.cos_bb * m.cos_bb / w_z;
     let normal = |c: SliceCompliance| SliceCompliance {
@@ -412,6 +424,8 @@ pub fn slice_terms(drive: &Drive, row: &PathRow, line_load_n_per_mm: f64, opts: 
         depth_face_gear_mm: p.h2,
         body_pinion: b_pin * f,
         body_face_gear: b_face * f,
+        plane_pinion: plane_p * f,
+        plane_face_gear: plane_f * f,
     })
 }
 
