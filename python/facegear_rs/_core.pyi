@@ -237,6 +237,18 @@ def stiffness_slice_terms(
     pinion_hfi: float,
     face_gear_hfi: float,
 ) -> dict[str, float]: ...
+def stiffness_section_compliance(
+    x_mm: _Reals,
+    half_thickness_mm: _Reals,
+    load_height_mm: float,
+    load_offset_mm: float,
+    load_angle_rad: float,
+    youngs_modulus_mpa: float,
+    poissons_ratio: float,
+    plane_strain: bool,
+    nx: int,
+    ny: int,
+) -> float: ...
 def stiffness_body_root_compliance(
     kind: str,
     radius_mm: float,

@@ -59,6 +59,7 @@ from ..tca.unloaded import Misalignment, tca
 
 __all__ = [
     "BODY_MODELS",
+    "section_compliance",
     "TOOTH_MODELS",
     "AnalyticContact",
     "ContactPath",
@@ -639,6 +640,46 @@ class SliceTerms:
     def total(self) -> float:
         """The slice's whole normal compliance, mm/N (1 / its stiffness in `mesh_stiffness`)."""
         return self.pinion_total + self.face_gear_total
+
+
+def section_compliance(
+    x_mm: Any,
+    half_thickness_mm: Any,
+    load_height_mm: float,
+    load_offset_mm: float,
+    load_angle_rad: float,
+    *,
+    youngs_modulus_MPa: float = 206_800.0,
+    poissons_ratio: float = 0.29,
+    plane_strain: bool = True,
+    n_up: int = 16,
+    n_across: int = 4,
+) -> float:
+    """Plane FE compliance of a tooth section clamped at its root, per unit width (mm^2/N):
+    the tooth term of `analytic_contact`'s default slices (core ``stiffness::section_fe``).
+
+    The section and the load as in `slice_compliance` (heights ``x_mm`` from the root along the
+    centre line, half-thicknesses, linear in between; the load on the flank y = -y(x) at
+    ``load_height_mm``, ``load_offset_mm`` from the centre line, ``load_angle_rad`` from the
+    perpendicular to it, pushing towards +y and the root). Returned: the displacement along the
+    load of the centre-line point where the load line crosses the centre line (at
+    u_f = height - offset tan(angle)), per N/mm of load: what `slice_compliance`'s bending,
+    shear and compression together stand for. Mesh: ``n_up`` 9-node quadrilaterals up the
+    tooth, ``n_across`` across (the analytic's 16 and 4 by default).
+    """
+    x = np.asarray(x_mm, dtype=float).ravel().tolist()
+    y = np.asarray(half_thickness_mm, dtype=float).ravel().tolist()
+    return float(_core.stiffness_section_compliance(
+        x, y,
+        check_float("load_height_mm", load_height_mm),
+        check_float("load_offset_mm", load_offset_mm),
+        check_float("load_angle_rad", load_angle_rad),
+        check_float("youngs_modulus_MPa", youngs_modulus_MPa, 0.0, math.inf, lo_open=True, hi_open=True),
+        check_float("poissons_ratio", poissons_ratio, 0.0, 0.5, hi_open=True),
+        bool(plane_strain),
+        check_int("n_up", n_up, 1, 200),
+        check_int("n_across", n_across, 1, 50),
+    ))
 
 
 def slice_terms(

@@ -7,7 +7,7 @@ use crate::Result;
 use facegear_core::geometry::{Drive, Flank};
 use facegear_core::stiffness::mesh::ContactModel;
 use facegear_core::geometry::modification::Modification;
-use facegear_core::stiffness::{body, coupled, hertz, iso6336, mesh, tooth};
+use facegear_core::stiffness::{body, coupled, hertz, iso6336, mesh, section_fe, tooth};
 use facegear_core::tca::Misalignment;
 use facegear_core::Error;
 use pyo3::prelude::*;
@@ -314,6 +314,31 @@ fn stiffness_slice_compliance<'py>(
     Ok(d)
 }
 
+/// Plane FE compliance (per unit width, mm^2/N) of a tooth section clamped
+/// at its root, at the centre-line point of the load line (core `section_fe`).
+#[pyfunction]
+#[pyo3(signature = (x_mm, half_thickness_mm, load_height_mm, load_offset_mm, load_angle_rad, youngs_modulus_mpa,
+    poissons_ratio, plane_strain, nx, ny))]
+#[allow(clippy::too_many_arguments)]
+fn stiffness_section_compliance(
+    py: Python<'_>,
+    x_mm: Reals,
+    half_thickness_mm: Reals,
+    load_height_mm: Real,
+    load_offset_mm: Real,
+    load_angle_rad: Real,
+    youngs_modulus_mpa: Real,
+    poissons_ratio: Real,
+    plane_strain: bool,
+    nx: usize,
+    ny: usize,
+) -> Result<f64> {
+    let section = tooth::ToothSection::new(x_mm.0, half_thickness_mm.0)?;
+    let load = tooth::SliceLoad { height_mm: load_height_mm.0, offset_mm: load_offset_mm.0, angle: load_angle_rad.0 };
+    let mat = tooth::Material { youngs_modulus_mpa: youngs_modulus_mpa.0, poissons_ratio: poissons_ratio.0, plane_strain };
+    Ok(py.detach(|| section_fe::SectionFe::new(&section, mat, nx, ny).map(|f| f.compliance(load)))?)
+}
+
 /// The terms of one slice's normal compliance (mm/N) at a path row under a
 /// normal line load (N/mm): per member bending, shear, compression and
 /// foundation, Weber's contact approach of each body, and the contact inputs.
@@ -528,6 +553,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stiffness_slice_compliance, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_slice_terms, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_body_root_compliance, m)?)?;
+    m.add_function(wrap_pyfunction!(stiffness_section_compliance, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_contact_path, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(stiffness_superpose, m)?)?;
