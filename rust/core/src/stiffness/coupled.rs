@@ -472,6 +472,34 @@ const MAX_TOOTH_OFFSET: i64 = 4;
 /// Radii of the face-gear body's table over the face width.
 const FACE_BODY_RADII: usize = 17;
 
+/// The face-gear radii of the bodies' and sections' tables: `FACE_BODY_RADII`
+/// uniform over the face width, those with a local rack section.
+fn face_table_radii(m: &Model, drive: &Drive) -> Result<Vec<f64>> {
+    let (r0, r1) = (drive.inner_radius_mm, drive.outer_radius_mm);
+    let radii: Vec<f64> = (0..FACE_BODY_RADII)
+        .map(|i| r0 + (r1 - r0) * i as f64 / (FACE_BODY_RADII - 1) as f64)
+        .filter(|&r| m.rack(r).is_some())
+        .collect();
+    if radii.is_empty() {
+        return Err(Error::Numerical { what: "face-gear tables".into(), detail: "no face-gear tooth section on the face width".into() });
+    }
+    Ok(radii)
+}
+
+/// The entries of an increasing table `radii` that bracket r, with the weight
+/// of the upper one (linear between them; clamped to the table's span).
+fn bracket(radii: &[f64], r: f64) -> (usize, usize, f64) {
+    let n = radii.len();
+    if n == 1 || r <= radii[0] {
+        return (0, 0, 0.0);
+    }
+    if r >= radii[n - 1] {
+        return (n - 1, n - 1, 0.0);
+    }
+    let i = radii.partition_point(|&x| x <= r) - 1;
+    (i, i + 1, (r - radii[i]) / (radii[i + 1] - radii[i]))
+}
+
 /// Root compliances of both members' elastic bodies (module doc, "Bodies"):
 /// G(m) for m = -MAX_TOOTH_OFFSET..=MAX_TOOTH_OFFSET (index m + MAX).
 struct Bodies {
@@ -496,18 +524,11 @@ impl Bodies {
         let pinion = ring.root_compliances(b, 2.0 * m.pinion.section.half_thickness_mm[0], &offs)?;
         let rim = if opts.face_gear_rim_mm.is_nan() { m.addendum + m.dedendum } else { opts.face_gear_rim_mm };
         let layer = Body::layer(rim, drive.face_gear_teeth, m.mat)?;
-        let (r0, r1) = (drive.inner_radius_mm, drive.outer_radius_mm);
-        let (mut face_r, mut face) = (vec![], vec![]);
-        for i in 0..FACE_BODY_RADII {
-            let r = r0 + (r1 - r0) * i as f64 / (FACE_BODY_RADII - 1) as f64;
-            if let Some(rack) = m.rack(r) {
-                face_r.push(r);
-                face.push(layer.root_compliances(r, 2.0 * rack.section.half_thickness_mm[0], &offs)?);
-            }
-        }
-        if face_r.is_empty() {
-            return Err(Error::Numerical { what: "face-gear body".into(), detail: "no face-gear tooth section on the face width".into() });
-        }
+        let face_r = face_table_radii(m, drive)?;
+        let face = face_r
+            .iter()
+            .map(|&r| layer.root_compliances(r, 2.0 * m.rack(r).unwrap().section.half_thickness_mm[0], &offs))
+            .collect::<Result<Vec<_>>>()?;
         Ok(Bodies { pinion, face_r, face })
     }
 
@@ -528,16 +549,8 @@ impl Bodies {
     /// Face-gear G(off) at radius r (clamped to the table's span).
     fn face(&self, r: f64, off: i64) -> Result<[[f64; 3]; 3]> {
         let k = Self::index(off)?;
-        let n = self.face_r.len();
-        if n == 1 || r <= self.face_r[0] {
-            return Ok(self.face[0][k]);
-        }
-        if r >= self.face_r[n - 1] {
-            return Ok(self.face[n - 1][k]);
-        }
-        let i = self.face_r.partition_point(|&x| x <= r) - 1;
-        let w = (r - self.face_r[i]) / (self.face_r[i + 1] - self.face_r[i]);
-        let (a, b) = (&self.face[i][k], &self.face[i + 1][k]);
+        let (i, j, w) = bracket(&self.face_r, r);
+        let (a, b) = (&self.face[i][k], &self.face[j][k]);
         let mut g = [[0.0; 3]; 3];
         for p in 0..3 {
             for q in 0..3 {
@@ -558,11 +571,7 @@ struct PlaneTeeth {
 
 impl PlaneTeeth {
     fn new(m: &Model, drive: &Drive, threads: Option<usize>) -> Result<PlaneTeeth> {
-        let (r0, r1) = (drive.inner_radius_mm, drive.outer_radius_mm);
-        let radii: Vec<f64> = (0..FACE_BODY_RADII).map(|i| r0 + (r1 - r0) * i as f64 / (FACE_BODY_RADII - 1) as f64).filter(|&r| m.rack(r).is_some()).collect();
-        if radii.is_empty() {
-            return Err(Error::Numerical { what: "face-gear sections".into(), detail: "no face-gear tooth section on the face width".into() });
-        }
+        let radii = face_table_radii(m, drive)?;
         let (pinion, face) = run_in_pool(threads, || {
             rayon::join(
                 || SectionFe::new(&m.pinion.section, m.mat, DEFAULT_NX, DEFAULT_NY),
@@ -574,16 +583,11 @@ impl PlaneTeeth {
 
     /// The face gear's section compliance at radius r for `load` (linear between the table's sections).
     fn face(&self, r: f64, load: SliceLoad) -> f64 {
-        let n = self.face_r.len();
-        if n == 1 || r <= self.face_r[0] {
-            return self.face[0].compliance(load);
+        let (i, j, w) = bracket(&self.face_r, r);
+        if i == j {
+            return self.face[i].compliance(load);
         }
-        if r >= self.face_r[n - 1] {
-            return self.face[n - 1].compliance(load);
-        }
-        let i = self.face_r.partition_point(|&x| x <= r) - 1;
-        let w = (r - self.face_r[i]) / (self.face_r[i + 1] - self.face_r[i]);
-        (1.0 - w) * self.face[i].compliance(load) + w * self.face[i + 1].compliance(load)
+        (1.0 - w) * self.face[i].compliance(load) + w * self.face[j].compliance(load)
     }
 }
 

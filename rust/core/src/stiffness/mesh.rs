@@ -388,17 +388,14 @@ pub fn slice_terms(drive: &Drive, row: &PathRow, line_load_n_per_mm: f64, opts: 
     let rf = m.pinion.root_radius;
     let ring = Body::ring(rf, rf / opts.pinion_hfi, drive.pinion_teeth, m.mat)?;
     let b_pin = ring.foundation_compliance(rf, 2.0 * m.pinion.section.half_thickness_mm[0], lp)?;
-    let face_root = match &m.face_sections {
-        Some(fs) => fs.nearest(row.radius_mm).half_thickness_mm[0],
-        None => m.rack(row.radius_mm).map(|r| r.section.half_thickness_mm[0]).unwrap_or(f64::NAN),
-    };
-    let layer = Body::layer(m.addendum + m.dedendum, drive.face_gear_teeth, m.mat)?;
-    let b_face = layer.foundation_compliance(row.radius_mm, 2.0 * face_root, lf)?;
-    let plane_p = SectionFe::new(&m.pinion.section, m.mat, section_fe::DEFAULT_NX, section_fe::DEFAULT_NY)?.compliance(lp);
+    // the face-gear section member_compliances loaded (it has checked that the rack exists)
     let face_section = match &m.face_sections {
         Some(fs) => fs.nearest(row.radius_mm).clone(),
         None => m.rack(row.radius_mm).map(|r| r.section).ok_or_else(|| Error::invalid("radius_mm", row.radius_mm, "a face-gear radius with a local rack"))?,
     };
+    let layer = Body::layer(m.addendum + m.dedendum, drive.face_gear_teeth, m.mat)?;
+    let b_face = layer.foundation_compliance(row.radius_mm, 2.0 * face_section.half_thickness_mm[0], lf)?;
+    let plane_p = SectionFe::new(&m.pinion.section, m.mat, section_fe::DEFAULT_NX, section_fe::DEFAULT_NY)?.compliance(lp);
     let plane_f = SectionFe::new(&face_section, m.mat, section_fe::DEFAULT_NX, section_fe::DEFAULT_NY)?.compliance(lf);
     let w_z = row.width_mm * m.dz_dr.abs();
     let f = m.cos_bb * m.cos_bb / w_z;
