@@ -552,6 +552,22 @@ class SliceCompliance:
         return self.bending + self.shear + self.compression + self.foundation
 
 
+def _slice_inputs(x_mm: Any, half_thickness_mm: Any, load_height_mm: float, load_offset_mm: float,
+                  load_angle_rad: float, youngs_modulus_MPa: float, poissons_ratio: float,
+                  plane_strain: bool) -> tuple[list[float], list[float], float, float, float, float, float, bool]:
+    """The checked section, load and material arguments of the core's slice functions."""
+    return (
+        np.asarray(x_mm, dtype=float).ravel().tolist(),
+        np.asarray(half_thickness_mm, dtype=float).ravel().tolist(),
+        check_float("load_height_mm", load_height_mm),
+        check_float("load_offset_mm", load_offset_mm),
+        check_float("load_angle_rad", load_angle_rad),
+        check_float("youngs_modulus_MPa", youngs_modulus_MPa, 0.0, math.inf, lo_open=True, hi_open=True),
+        check_float("poissons_ratio", poissons_ratio, 0.0, 0.5, hi_open=True),
+        bool(plane_strain),
+    )
+
+
 def slice_compliance(
     x_mm: Any,
     half_thickness_mm: Any,
@@ -577,17 +593,9 @@ def slice_compliance(
     """
     if (theta_f_rad is None) != (h_fi is None):
         raise ValueError("theta_f_rad and h_fi are invalid: give both (foundation term) or neither")
-    x = np.asarray(x_mm, dtype=float).ravel().tolist()
-    y = np.asarray(half_thickness_mm, dtype=float).ravel().tolist()
     r = _core.stiffness_slice_compliance(
-        x,
-        y,
-        check_float("load_height_mm", load_height_mm),
-        check_float("load_offset_mm", load_offset_mm),
-        check_float("load_angle_rad", load_angle_rad),
-        check_float("youngs_modulus_MPa", youngs_modulus_MPa, 0.0, math.inf, lo_open=True, hi_open=True),
-        check_float("poissons_ratio", poissons_ratio, 0.0, 0.5, hi_open=True),
-        bool(plane_strain),
+        *_slice_inputs(x_mm, half_thickness_mm, load_height_mm, load_offset_mm, load_angle_rad, youngs_modulus_MPa,
+                       poissons_ratio, plane_strain),
         None if theta_f_rad is None else check_float("theta_f_rad", theta_f_rad),
         None if h_fi is None else check_float("h_fi", h_fi),
     )
@@ -667,16 +675,9 @@ def section_compliance(
     shear and compression together stand for. Mesh: ``n_up`` 9-node quadrilaterals up the
     tooth, ``n_across`` across (the analytic's 16 and 4 by default).
     """
-    x = np.asarray(x_mm, dtype=float).ravel().tolist()
-    y = np.asarray(half_thickness_mm, dtype=float).ravel().tolist()
     return float(_core.stiffness_section_compliance(
-        x, y,
-        check_float("load_height_mm", load_height_mm),
-        check_float("load_offset_mm", load_offset_mm),
-        check_float("load_angle_rad", load_angle_rad),
-        check_float("youngs_modulus_MPa", youngs_modulus_MPa, 0.0, math.inf, lo_open=True, hi_open=True),
-        check_float("poissons_ratio", poissons_ratio, 0.0, 0.5, hi_open=True),
-        bool(plane_strain),
+        *_slice_inputs(x_mm, half_thickness_mm, load_height_mm, load_offset_mm, load_angle_rad, youngs_modulus_MPa,
+                       poissons_ratio, plane_strain),
         check_int("n_up", n_up, 1, 200),
         check_int("n_across", n_across, 1, 50),
     ))

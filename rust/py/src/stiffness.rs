@@ -277,6 +277,24 @@ fn stiffness_weber_line_compliance(q_n_per_mm: Real, r_mm: Real, h1_mm: Real, h2
     Ok(hertz::weber_line_compliance(q_n_per_mm.0, r_mm.0, h1_mm.0, h2_mm.0, youngs_modulus_mpa.0, poissons_ratio.0)?)
 }
 
+/// The tabulated section, its load and material of the slice bindings.
+#[allow(clippy::too_many_arguments)]
+fn slice_inputs(
+    x_mm: Reals,
+    half_thickness_mm: Reals,
+    load_height_mm: Real,
+    load_offset_mm: Real,
+    load_angle_rad: Real,
+    youngs_modulus_mpa: Real,
+    poissons_ratio: Real,
+    plane_strain: bool,
+) -> Result<(tooth::ToothSection, tooth::SliceLoad, tooth::Material)> {
+    let section = tooth::ToothSection::new(x_mm.0, half_thickness_mm.0)?;
+    let load = tooth::SliceLoad { height_mm: load_height_mm.0, offset_mm: load_offset_mm.0, angle: load_angle_rad.0 };
+    let mat = tooth::Material { youngs_modulus_mpa: youngs_modulus_mpa.0, poissons_ratio: poissons_ratio.0, plane_strain };
+    Ok((section, load, mat))
+}
+
 /// Potential-energy compliances of one slice per unit width (mm^2/N) of a
 /// tabulated section; the foundation term when theta_f_rad and h_fi are
 /// given (both or neither).
@@ -297,12 +315,11 @@ fn stiffness_slice_compliance<'py>(
     theta_f_rad: Option<Real>,
     h_fi: Option<Real>,
 ) -> Result<Bound<'py, PyDict>> {
-    let section = tooth::ToothSection::new(x_mm.0, half_thickness_mm.0)?;
-    let load = tooth::SliceLoad { height_mm: load_height_mm.0, offset_mm: load_offset_mm.0, angle: load_angle_rad.0 };
-    let mat = tooth::Material { youngs_modulus_mpa: youngs_modulus_mpa.0, poissons_ratio: poissons_ratio.0, plane_strain };
+    let (section, load, mat) =
+        slice_inputs(x_mm, half_thickness_mm, load_height_mm, load_offset_mm, load_angle_rad, youngs_modulus_mpa, poissons_ratio, plane_strain)?;
     let mut c = tooth::beam_compliance(&section, load, mat)?;
     match (theta_f_rad, h_fi) {
-        (Some(t), Some(h)) => c.foundation = tooth::foundation_compliance(&section, load, t.0, h.0, youngs_modulus_mpa.0)?,
+        (Some(t), Some(h)) => c.foundation = tooth::foundation_compliance(&section, load, t.0, h.0, mat.youngs_modulus_mpa)?,
         (None, None) => {}
         _ => return Err(Error::invalid("theta_f_rad, h_fi", "one of them", "both (foundation term) or neither").into()),
     }
@@ -333,9 +350,8 @@ fn stiffness_section_compliance(
     nx: usize,
     ny: usize,
 ) -> Result<f64> {
-    let section = tooth::ToothSection::new(x_mm.0, half_thickness_mm.0)?;
-    let load = tooth::SliceLoad { height_mm: load_height_mm.0, offset_mm: load_offset_mm.0, angle: load_angle_rad.0 };
-    let mat = tooth::Material { youngs_modulus_mpa: youngs_modulus_mpa.0, poissons_ratio: poissons_ratio.0, plane_strain };
+    let (section, load, mat) =
+        slice_inputs(x_mm, half_thickness_mm, load_height_mm, load_offset_mm, load_angle_rad, youngs_modulus_mpa, poissons_ratio, plane_strain)?;
     Ok(py.detach(|| section_fe::SectionFe::new(&section, mat, nx, ny).map(|f| f.compliance(load)))?)
 }
 
